@@ -1,0 +1,98 @@
+#pragma once
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace ember
+{
+  /**
+   * A parsed scene: the .prm file plus the command line's --set overrides,
+   * read into a ParameterHandler on which every parameter of Ember has been
+   * declared.
+   *
+   * Parameters are addressed by their full path, "Heat/Conductivity". The
+   * getters check the physics a value must obey and report a violation as
+   * "file:line: Path = value: what is allowed", so the user can go straight
+   * to the line at fault.
+   */
+  class Scene
+  {
+  public:
+    /**
+     * Parse @p scene_file into @p prm (already declared), then apply the
+     * overrides ("Sub/Sub/Name", "value"). Throws InputError naming the file,
+     * line and parameter when the file is missing, a parameter is unknown or a
+     * value does not match its pattern.
+     */
+    Scene(dealii::ParameterHandler &                             prm,
+          const std::string &                                    scene_file,
+          const std::vector<std::pair<std::string, std::string>> &overrides);
+
+    const std::string &
+    file() const;
+
+    /** The scene file's name without folder and extension. */
+    std::string
+    name() const;
+
+    std::string
+    get(const std::string &path) const;
+    double
+    get_double(const std::string &path) const;
+    /** A double that must be > 0 (a density, a conductivity, a time step). */
+    double
+    get_positive_double(const std::string &path) const;
+    /** A double that must be >= 0. */
+    double
+    get_nonnegative_double(const std::string &path) const;
+    long
+    get_integer(const std::string &path) const;
+    bool
+    get_bool(const std::string &path) const;
+    /** A comma-separated list, entries trimmed, empty entries dropped. */
+    std::vector<std::string>
+    get_list(const std::string &path, const std::string &separator = ",") const;
+
+    /**
+     * A file named by a parameter: relative paths are taken relative to the
+     * scene file's folder, so scenes can be run from anywhere.
+     */
+    std::string
+    get_path(const std::string &path) const;
+
+    /** "scene.prm:12: Heat/Conductivity = -1" (or "--set Heat/Conductivity=-1"). */
+    std::string
+    where(const std::string &path) const;
+
+    /** Throw InputError "where(path): message". */
+    [[noreturn]] void
+    fail(const std::string &path, const std::string &message) const;
+
+    dealii::ParameterHandler &
+    parameters() const;
+
+  private:
+    dealii::ParameterHandler &         prm;
+    std::string                        scene_file;
+    std::map<std::string, std::string> origin_of_path;
+
+    void
+    record_line_numbers();
+  };
+
+  /** Split "A/B/Name" into {"A","B"} and "Name". */
+  std::pair<std::vector<std::string>, std::string>
+  split_parameter_path(const std::string &path);
+
+  /** Remove leading and trailing white space. */
+  std::string
+  trim(const std::string &s);
+
+  /** The one-line message of a deal.II exception (its additional information). */
+  std::string
+  deal_ii_message(const std::exception &e);
+} // namespace ember

@@ -1,0 +1,56 @@
+#pragma once
+
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/lac/petsc_precondition.h>
+#include <deal.II/lac/petsc_sparse_matrix.h>
+#include <deal.II/lac/petsc_vector.h>
+
+#include <memory>
+#include <string>
+
+namespace ember
+{
+  class Scene;
+
+  /**
+   * The linear solver of a physics, as the scene chooses it in its "Linear
+   * solver" subsection: conjugate gradients preconditioned by hypre's
+   * BoomerAMG (default, scales to large problems) or MUMPS' sparse direct
+   * factorization (robust, for small and badly conditioned systems).
+   */
+  class LinearSolver
+  {
+  public:
+    /** Declare the "Linear solver" subsection inside the current subsection. */
+    static void
+    declare_parameters(dealii::ParameterHandler &prm);
+
+    /** Read the settings at "<section>/Linear solver". */
+    LinearSolver(const Scene &scene, const std::string &section, MPI_Comm mpi_communicator);
+
+    /**
+     * Solve A x = b. Call with @p matrix_changed true whenever A differs from
+     * the previous call, so the preconditioner or factorization is rebuilt.
+     * Returns the number of iterations (1 for MUMPS). A solve that does not
+     * reach the tolerance throws RunError naming the physics and the remedy.
+     */
+    unsigned int
+    solve(const dealii::PETScWrappers::MPI::SparseMatrix &matrix,
+          dealii::PETScWrappers::MPI::Vector &            x,
+          const dealii::PETScWrappers::MPI::Vector &      b,
+          bool                                            matrix_changed);
+
+    /** "cg-amg" or "mumps". */
+    const std::string &
+    type() const;
+
+  private:
+    std::string  section;
+    std::string  solver_type;
+    double       relative_tolerance;
+    unsigned int maximum_iterations;
+    MPI_Comm     mpi_communicator;
+
+    std::unique_ptr<dealii::PETScWrappers::PreconditionBoomerAMG> amg;
+  };
+} // namespace ember

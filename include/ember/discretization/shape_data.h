@@ -1,0 +1,58 @@
+#pragma once
+
+#include <deal.II/base/point.h>
+#include <deal.II/base/table.h>
+#include <deal.II/base/tensor.h>
+#include <deal.II/base/types.h>
+
+#include <vector>
+
+namespace ember
+{
+  /**
+   * What a basis says about one cell (or boundary face) at a set of
+   * quadrature points: the global indices of the unknowns whose shape
+   * functions do not vanish there, and their values and gradients.
+   *
+   * This is the whole contract between a discretization (FE or CRK) and the
+   * weak forms: physics loop over q and over the local unknowns i, j and never
+   * ask what kind of basis they are using.
+   */
+  template <int dim>
+  struct ShapeData
+  {
+    std::vector<dealii::types::global_dof_index> dof_indices;
+    std::vector<dealii::Point<dim>>              points;
+    std::vector<double>                          JxW;
+    /** values(i, q) of local unknown i at point q. */
+    dealii::Table<2, double> values;
+    /** gradients(i, q). */
+    dealii::Table<2, dealii::Tensor<1, dim>> gradients;
+    /** Outward unit normals (boundary faces only). */
+    std::vector<dealii::Tensor<1, dim>> normals;
+    /** A length for penalty terms: the cell size (FE) or support size (CRK). */
+    double length_scale = 0;
+
+    unsigned int
+    n_dofs() const
+    {
+      return dof_indices.size();
+    }
+    unsigned int
+    n_points() const
+    {
+      return points.size();
+    }
+
+    /** Size the tables for @p n_dofs unknowns at @p n_points points. */
+    void
+    resize(const unsigned int n_dofs, const unsigned int n_points)
+    {
+      dof_indices.resize(n_dofs);
+      points.resize(n_points);
+      JxW.resize(n_points);
+      values.reinit(n_dofs, n_points);
+      gradients.reinit(n_dofs, n_points);
+    }
+  };
+} // namespace ember

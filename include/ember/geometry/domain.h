@@ -1,0 +1,72 @@
+#pragma once
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/distributed/tria.h>
+
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace ember
+{
+  class Scene;
+
+  /**
+   * The body a scene simulates: a distributed triangulation made by a deal.II
+   * GridGenerator function or read from a gmsh mesh (.msh, or a .geo script
+   * meshed by the gmsh executable), globally refined, with named boundaries.
+   */
+  template <int dim>
+  class Domain
+  {
+  public:
+    static void
+    declare_parameters(dealii::ParameterHandler &prm);
+
+    /**
+     * Build the mesh described by the scene's Geometry section, refined
+     * @p extra_refinements times beyond "Global refinement" (convergence
+     * studies add one a cycle). A .geo script is meshed into
+     * @p work_directory.
+     */
+    Domain(const Scene &      scene,
+           MPI_Comm           mpi_communicator,
+           unsigned int       extra_refinements,
+           const std::string &work_directory);
+
+    const dealii::parallel::distributed::Triangulation<dim> &
+    triangulation() const;
+    dealii::parallel::distributed::Triangulation<dim> &
+    triangulation();
+
+    MPI_Comm
+    communicator() const;
+
+    /**
+     * The boundary ids listed by the scene parameter @p path: names from
+     * "Boundary names", plain numbers, or "all". An unknown name is an
+     * InputError that lists the names the mesh has.
+     */
+    std::set<dealii::types::boundary_id>
+    boundary_ids(const Scene &scene, const std::string &path) const;
+
+    /** The largest cell diameter (over all ranks). */
+    double
+    maximal_cell_diameter() const;
+
+    /** One line: shape, cells, refinement, boundaries. */
+    std::string
+    description() const;
+
+  private:
+    MPI_Comm                                          mpi_communicator;
+    dealii::parallel::distributed::Triangulation<dim> tria;
+    std::map<std::string, dealii::types::boundary_id> names;
+    std::set<dealii::types::boundary_id>              ids_on_mesh;
+    std::string                                       source;
+
+    void
+    read_mesh_file(const Scene &scene, const std::string &work_directory);
+  };
+} // namespace ember

@@ -1,0 +1,288 @@
+#include <deal.II/base/exceptions.h>
+
+#include <ember/base/input_error.h>
+#include <ember/base/scene.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace ember
+{
+  std::string
+  trim(const std::string &s)
+  {
+    const auto begin = s.find_first_not_of(" \t\r\n");
+    if (begin == std::string::npos)
+      return "";
+    const auto end = s.find_last_not_of(" \t\r\n");
+    return s.substr(begin, end - begin + 1);
+  }
+
+  std::pair<std::vector<std::string>, std::string>
+  split_parameter_path(const std::string &path)
+  {
+    std::vector<std::string> parts;
+    std::string              current;
+    for (const char c : path)
+      if (c == '/')
+        {
+          parts.push_back(trim(current));
+          current.clear();
+        }
+      else
+        current += c;
+    const std::string name = trim(current);
+    return {parts, name};
+  }
+
+  std::string
+  deal_ii_message(const std::exception &e)
+  {
+    std::string raw;
+    if (const auto *deal_ii = dynamic_cast<const dealii::ExceptionBase *>(&e))
+      {
+        std::ostringstream info;
+        deal_ii->print_info(info);
+        raw = info.str();
+      }
+    else
+      raw = e.what();
+
+    // deal.II spreads its messages over indented lines: fold them into one.
+    std::string folded;
+    bool        in_space = false;
+    for (const char c : raw)
+      if (c == '\n' || c == ' ' || c == '\t' || c == '\r')
+        in_space = !folded.empty();
+      else
+        {
+          if (in_space)
+            folded += ' ';
+          folded += c;
+          in_space = false;
+        }
+    return folded;
+  }
+
+  namespace
+  {
+    // Walk to the subsection holding @p path's entry and call f(prm, name).
+    template <typename Function>
+    auto
+    at_path(dealii::ParameterHandler &prm,
+            const std::string &       path,
+            const Function &          f)
+    {
+      const auto [sections, name] = split_parameter_path(path);
+      for (const auto &s : sections)
+        prm.enter_subsection(s);
+      struct Leave
+      {
+        dealii::ParameterHandler &prm;
+        std::size_t               n;
+        ~Leave()
+        {
+          for (std::size_t i = 0; i < n; ++i)
+            prm.leave_subsection();
+        }
+      } leave{prm, sections.size()};
+      return f(prm, name);
+    }
+  } // namespace
+
+  Scene::Scene(dealii::ParameterHandler &                             prm,
+               const std::string &                                    scene_file,
+               const std::vector<std::pair<std::string, std::string>> &overrides)
+    : prm(prm)
+    , scene_file(scene_file)
+  {
+    {
+      std::ifstream probe(scene_file);
+      require_input(static_cast<bool>(probe),
+                    "cannot open scene file '" + scene_file +
+                      "' (it does not exist or is not readable)");
+    }
+    try
+      {
+        prm.parse_input(scene_file, "", true, false);
+      }
+    catch (const std::exception &e)
+      {
+        throw InputError(deal_ii_message(e));
+      }
+    record_line_numbers();
+
+    for (const auto &[path, value] : overrides)
+      {
+        const std::string what = "--set '" + path + "=" + value + "'";
+        try
+          {
+            at_path(prm, path, [&](dealii::ParameterHandler &p, const std::string &name) {
+              p.set(name, value);
+              return 0;
+            });
+          }
+        catch (const dealii::ParameterHandler::ExcEntryUndeclared &)
+          {
+            throw InputError(what + ": there is no parameter '" + path +
+                             "' (ember --print-parameters lists them all)");
+          }
+        catch (const std::exception &e)
+          {
+            throw InputError(what + ": " + deal_ii_message(e));
+          }
+        origin_of_path[path] = "--set " + path;
+      }
+  }
+
+  void
+  Scene::record_line_numbers()
+  {
+    // A light re-read of the file, only to know on which line each parameter
+    // was set; deal.II already checked the syntax.
+    std::ifstream            in(scene_file);
+    std::vector<std::string> sections;
+    std::string              line;
+    unsigned int             line_number = 0;
+    while (std::getline(in, line))
+      {
+        ++line_number;
+        const auto hash = line.find('#');
+        if (hash != std::string::npos)
+          line.erase(hash);
+        line = trim(line);
+        if (line.rfind("subsection", 0) == 0)
+          sections.push_back(trim(line.substr(10)));
+        else if (line == "end" && !sections.empty())
+          sections.pop_back();
+        else if (line.rfind("set ", 0) == 0)
+          {
+            const auto  equal = line.find('=');
+            std::string path;
+            for (const auto &s : sections)
+              path += s + "/";
+            path += trim(line.substr(4, equal - 4));
+            origin_of_path[path] =
+              scene_file + ":" + std::to_string(line_number) + ": " + path;
+          }
+      }
+  }
+
+  const std::string &
+  Scene::file() const
+  {
+    return scene_file;
+  }
+
+  std::string
+  Scene::name() const
+  {
+    std::string base = scene_file.substr(scene_file.find_last_of('/') + 1);
+    const auto  dot  = base.rfind('.');
+    return dot == std::string::npos ? base : base.substr(0, dot);
+  }
+
+  dealii::ParameterHandler &
+  Scene::parameters() const
+  {
+    return prm;
+  }
+
+  std::string
+  Scene::get(const std::string &path) const
+  {
+    return at_path(prm, path, [](dealii::ParameterHandler &p, const std::string &name) {
+      return p.get(name);
+    });
+  }
+
+  double
+  Scene::get_double(const std::string &path) const
+  {
+    const double value = at_path(prm, path, [](dealii::ParameterHandler &p, const std::string &name) {
+      return p.get_double(name);
+    });
+    if (!std::isfinite(value))
+      fail(path, "must be a finite number");
+    return value;
+  }
+
+  double
+  Scene::get_positive_double(const std::string &path) const
+  {
+    const double value = get_double(path);
+    if (!(value > 0))
+      fail(path, "must be positive");
+    return value;
+  }
+
+  double
+  Scene::get_nonnegative_double(const std::string &path) const
+  {
+    const double value = get_double(path);
+    if (!(value >= 0))
+      fail(path, "must not be negative");
+    return value;
+  }
+
+  long
+  Scene::get_integer(const std::string &path) const
+  {
+    return at_path(prm, path, [](dealii::ParameterHandler &p, const std::string &name) {
+      return p.get_integer(name);
+    });
+  }
+
+  bool
+  Scene::get_bool(const std::string &path) const
+  {
+    return at_path(prm, path, [](dealii::ParameterHandler &p, const std::string &name) {
+      return p.get_bool(name);
+    });
+  }
+
+  std::vector<std::string>
+  Scene::get_list(const std::string &path, const std::string &separator) const
+  {
+    const std::string        text = get(path);
+    std::vector<std::string> items;
+    std::size_t              start = 0;
+    while (start <= text.size())
+      {
+        const auto  end  = text.find(separator, start);
+        std::string item = trim(text.substr(start, end == std::string::npos ? std::string::npos : end - start));
+        if (!item.empty())
+          items.push_back(item);
+        if (end == std::string::npos)
+          break;
+        start = end + separator.size();
+      }
+    return items;
+  }
+
+  std::string
+  Scene::get_path(const std::string &path) const
+  {
+    const std::string value = get(path);
+    if (value.empty() || value[0] == '/')
+      return value;
+    const auto slash = scene_file.find_last_of('/');
+    return slash == std::string::npos ? value : scene_file.substr(0, slash + 1) + value;
+  }
+
+  std::string
+  Scene::where(const std::string &path) const
+  {
+    const auto origin = origin_of_path.find(path);
+    const std::string place =
+      origin != origin_of_path.end() ? origin->second : scene_file + ": " + path + " (default)";
+    return place + " = " + get(path);
+  }
+
+  void
+  Scene::fail(const std::string &path, const std::string &message) const
+  {
+    throw InputError(where(path) + ": " + message);
+  }
+} // namespace ember

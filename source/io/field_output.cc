@@ -1,0 +1,107 @@
+#include <deal.II/base/data_out_base.h>
+#include <deal.II/numerics/data_out.h>
+
+#include <ember/base/scene.h>
+#include <ember/geometry/domain.h>
+#include <ember/io/field_output.h>
+#include <ember/physics/physics.h>
+
+#include <algorithm>
+#include <fstream>
+
+namespace ember
+{
+  template <int dim>
+  void
+  FieldOutput<dim>::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    prm.enter_subsection("Output");
+    prm.declare_entry("Directory",
+                      "",
+                      dealii::Patterns::Anything(),
+                      "Folder for the run's results; empty: output/<scene name> in the current "
+                      "folder. The command line's --output-dir takes precedence.");
+    prm.declare_entry("Formats",
+                      "vtu",
+                      dealii::Patterns::MultipleSelection("vtu|xdmf|none"),
+                      "Field output formats: vtu (parallel VTU + PVTU + PVD), xdmf (XDMF + HDF5), none.");
+    prm.declare_entry("Interval",
+                      "0",
+                      dealii::Patterns::Integer(0),
+                      "Write fields every this many time steps; 0: only the initial and final state.");
+    prm.declare_entry("Monitor points",
+                      "",
+                      dealii::Patterns::Anything(),
+                      "Points whose values go into time_series.csv, as coordinate lists separated "
+                      "by ';', e.g. '0.5, 0.5; 0.25, 0.75'.");
+    prm.leave_subsection();
+  }
+
+  template <int dim>
+  FieldOutput<dim>::FieldOutput(const Scene &scene, const std::string &directory)
+    : directory(directory)
+  {
+    const auto formats = scene.get_list("Output/Formats");
+    vtu                = std::find(formats.begin(), formats.end(), "vtu") != formats.end();
+    xdmf               = std::find(formats.begin(), formats.end(), "xdmf") != formats.end();
+  }
+
+  template <int dim>
+  void
+  FieldOutput<dim>::write(const Domain<dim> &                               domain,
+                          const std::vector<std::unique_ptr<Physics<dim>>> &physics,
+                          const double                                      time,
+                          const unsigned int                                index)
+  {
+    if (!vtu && !xdmf)
+      return;
+    const MPI_Comm       comm = domain.communicator();
+    dealii::DataOut<dim> data_out;
+    data_out.attach_triangulation(domain.triangulation());
+    for (const auto &p : physics)
+      p->add_output(data_out);
+
+    // Which rank owns each cell, for looking at the partition.
+    dealii::Vector<float> subdomain(domain.triangulation().n_active_cells());
+    for (auto &s : subdomain)
+      s = domain.triangulation().locally_owned_subdomain();
+    data_out.add_data_vector(subdomain, "subdomain");
+    data_out.build_patches();
+
+    if (vtu)
+      {
+        dealii::DataOutBase::VtkFlags flags;
+        flags.time = time;
+        data_out.set_flags(flags);
+        const std::string record =
+          data_out.write_vtu_with_pvtu_record(directory + "/", "fields", index, comm, 4);
+        pvd_records.emplace_back(time, record);
+        if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
+          {
+            std::ofstream pvd(directory + "/fields.pvd");
+            dealii::DataOutBase::write_pvd_record(pvd, pvd_records);
+          }
+      }
+    if (xdmf)
+      {
+        const std::string h5 = "fields_" + dealii::Utilities::int_to_string(index, 4) + ".h5";
+        dealii::DataOutBase::DataOutFilterFlags filter_flags(true, true);
+        dealii::DataOutBase::DataOutFilter      filter(filter_flags);
+        data_out.write_filtered_data(filter);
+        data_out.write_hdf5_parallel(filter, directory + "/" + h5, comm);
+        xdmf_entries.push_back(data_out.create_xdmf_entry(filter, h5, time, comm));
+        data_out.write_xdmf_file(xdmf_entries, directory + "/fields.xdmf", comm);
+      }
+    ++n_written;
+  }
+
+  template <int dim>
+  unsigned int
+  FieldOutput<dim>::n_outputs() const
+  {
+    return n_written;
+  }
+
+  template class FieldOutput<2>;
+  template class FieldOutput<3>;
+} // namespace ember

@@ -1,0 +1,51 @@
+#include <ember/base/scene.h>
+#include <ember/io/time_series.h>
+
+#include <iomanip>
+
+namespace ember
+{
+  void
+  TimeSeries::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    prm.enter_subsection("Output");
+    prm.declare_entry("Time series interval",
+                      "1",
+                      dealii::Patterns::Integer(0),
+                      "Record monitored values in time_series.csv every this many steps; 0: never.");
+    prm.leave_subsection();
+  }
+
+  TimeSeries::TimeSeries(const Scene &scene, const std::string &filename, const bool writer)
+    : interval(scene.get_integer("Output/Time series interval"))
+    , writer(writer)
+    , filename(filename)
+  {}
+
+  bool
+  TimeSeries::wanted(const unsigned int step) const
+  {
+    return interval > 0 && step % interval == 0;
+  }
+
+  void
+  TimeSeries::add(const unsigned int                                 step,
+                  const double                                       time,
+                  const std::vector<std::pair<std::string, double>> &values)
+  {
+    if (!writer)
+      return;
+    if (!file.is_open())
+      {
+        file.open(filename);
+        file << "step,time";
+        for (const auto &v : values)
+          file << ',' << v.first;
+        file << '\n';
+      }
+    file << step << ',' << std::setprecision(12) << time;
+    for (const auto &v : values)
+      file << ',' << v.second;
+    file << std::endl;
+  }
+} // namespace ember

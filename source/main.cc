@@ -1,0 +1,167 @@
+// The ember executable: parse the command line, read the scene, run it.
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <ember/base/input_error.h>
+#include <ember/base/parameter_documentation.h>
+#include <ember/base/scene.h>
+#include <ember/physics/registry.h>
+#include <ember/simulation.h>
+
+#include <iostream>
+#include <string>
+#include <vector>
+
+namespace
+{
+  struct CommandLine
+  {
+    std::string                                       scene_file;
+    std::vector<std::pair<std::string, std::string>> overrides;
+    ember::RunOptions                                 options;
+    bool                                              help             = false;
+    bool                                              version          = false;
+    std::string                                       print_parameters; // "", "prm" or "markdown"
+  };
+
+  void
+  print_help(std::ostream &out)
+  {
+    out << "Ember " << EMBER_VERSION
+        << ": mechanically induced reaction in energetic materials, on deal.II.\n\n"
+           "Usage:\n"
+           "  ember SCENE.prm [--set \"Section/Name=value\"]... [--output-dir DIR] [--deterministic]\n"
+           "  ember --print-parameters [prm|markdown]\n"
+           "  ember --help | --version\n\n"
+           "Options:\n"
+           "  --set \"A/B/Name=value\"  override a parameter of the scene (repeatable)\n"
+           "  --output-dir DIR         write results to DIR instead of Output/Directory\n"
+           "  --deterministic          leave wall times, progress and timer tables out of the\n"
+           "                           screen log (for regression tests)\n"
+           "  --print-parameters FMT   print every parameter with default, pattern and description\n\n"
+           "Physics (subsection Physics / set Enabled = ...):\n";
+    for (const auto &[name, entry] : ember::PhysicsRegistry::instance().entries())
+      out << "  " << name << std::string(name.size() < 12 ? 12 - name.size() : 1, ' ')
+          << entry.description << "\n";
+    out << "\nEvery run writes <output dir>/summary.json; exit status 0: completed, 1: the run "
+           "failed, 2: bad input.\n";
+  }
+
+  CommandLine
+  parse_command_line(const int argc, char **argv)
+  {
+    CommandLine line;
+    for (int i = 1; i < argc; ++i)
+      {
+        const std::string argument = argv[i];
+        auto              next     = [&]() -> std::string {
+          if (i + 1 >= argc)
+            throw ember::InputError("option " + argument + " needs a value (see ember --help)");
+          return argv[++i];
+        };
+        if (argument == "--help" || argument == "-h")
+          line.help = true;
+        else if (argument == "--version")
+          line.version = true;
+        else if (argument == "--print-parameters")
+          {
+            line.print_parameters = "prm";
+            if (i + 1 < argc && argv[i + 1][0] != '-')
+              line.print_parameters = argv[++i];
+            if (line.print_parameters != "prm" && line.print_parameters != "markdown")
+              throw ember::InputError("--print-parameters takes prm or markdown, not '" +
+                                      line.print_parameters + "'");
+          }
+        else if (argument == "--set")
+          {
+            const std::string assignment = next();
+            const auto        equal      = assignment.find('=');
+            if (equal == std::string::npos || equal == 0)
+              throw ember::InputError("--set '" + assignment +
+                                      "': expected \"Section/Name=value\"");
+            line.overrides.emplace_back(ember::trim(assignment.substr(0, equal)),
+                                        ember::trim(assignment.substr(equal + 1)));
+          }
+        else if (argument == "--output-dir")
+          line.options.output_directory = next();
+        else if (argument == "--deterministic")
+          line.options.deterministic = true;
+        else if (!argument.empty() && argument[0] == '-')
+          throw ember::InputError("unknown option '" + argument + "' (see ember --help)");
+        else if (line.scene_file.empty())
+          line.scene_file = argument;
+        else
+          throw ember::InputError("more than one scene file given ('" + line.scene_file + "', '" +
+                                  argument + "')");
+      }
+    if (!line.help && !line.version && line.print_parameters.empty() && line.scene_file.empty())
+      throw ember::InputError("no scene file given (usage: ember SCENE.prm; see ember --help)");
+    return line;
+  }
+} // namespace
+
+int
+main(int argc, char **argv)
+{
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  const MPI_Comm comm = MPI_COMM_WORLD;
+  const bool     root = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
+
+  try
+    {
+      const CommandLine line = parse_command_line(argc, argv);
+      if (line.help)
+        {
+          if (root)
+            print_help(std::cout);
+          return 0;
+        }
+      if (line.version)
+        {
+          if (root)
+            std::cout << "ember " << EMBER_VERSION << " (deal.II " << DEAL_II_PACKAGE_VERSION << ")\n";
+          return 0;
+        }
+
+      dealii::ParameterHandler prm;
+      ember::declare_all_parameters(prm);
+      if (!line.print_parameters.empty())
+        {
+          if (root)
+            {
+              if (line.print_parameters == "markdown")
+                ember::print_parameters_markdown(prm, std::cout);
+              else
+                prm.print_parameters(std::cout, dealii::ParameterHandler::PRM);
+            }
+          return 0;
+        }
+
+      const ember::Scene scene(prm, line.scene_file, line.overrides);
+      const long         dim = scene.get_integer("Dimension");
+      if (dim == 2)
+        return ember::run_simulation<2>(scene, line.options, comm);
+      return ember::run_simulation<3>(scene, line.options, comm);
+    }
+  catch (const ember::InputError &e)
+    {
+      if (root)
+        std::cerr << "ember: error: " << e.what() << std::endl;
+      return 2;
+    }
+  catch (const ember::RunError &e)
+    {
+      if (root)
+        std::cerr << "ember: run failed: " << e.what() << std::endl;
+      return 1;
+    }
+  catch (const std::exception &e)
+    {
+      // Not expected: possibly raised on one rank only, so stop all of them
+      // rather than leave the others waiting in a collective call.
+      std::cerr << "ember: internal error: " << ember::deal_ii_message(e) << std::endl;
+      MPI_Abort(comm, 3);
+      return 3;
+    }
+}

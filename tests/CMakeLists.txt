@@ -1,0 +1,1 @@
+# tests are added by cmake/EmberTests.cmake helpers
