@@ -51,6 +51,11 @@ namespace ember
                       "",
                       dealii::Patterns::Anything(),
                       "Exact solution u(x, t) of the verified field; empty: no error computation.");
+    prm.declare_entry("Exact gradient",
+                      "",
+                      dealii::Patterns::Anything(),
+                      "Its gradient as comma-separated components; empty: fourth-order finite "
+                      "differences of the exact solution (accurate to about 1e-11).");
     prm.declare_entry("Verified physics",
                       "heat",
                       dealii::Patterns::Anything(),
@@ -155,10 +160,12 @@ namespace ember
     const std::string  verified     = trim(scene.get("Verification/Verified physics"));
     const auto         monitor      = parse_points<dim>(scene, "Output/Monitor points");
     const unsigned int interval     = scene.get_integer("Output/Interval");
-    std::unique_ptr<dealii::FunctionParser<dim>> exact;
+    std::unique_ptr<dealii::Function<dim>> exact;
     if (!trim(scene.get("Verification/Exact solution")).empty())
       {
-        exact = parse_function<dim>(scene, "Verification/Exact solution");
+        exact = parse_function_with_gradient<dim>(scene,
+                                                  "Verification/Exact solution",
+                                                  "Verification/Exact gradient");
         if (std::find(enabled.begin(), enabled.end(), verified) == enabled.end())
           scene.fail("Verification/Verified physics", "is not among the enabled physics");
       }
@@ -172,7 +179,9 @@ namespace ember
       }
     MPI_Barrier(comm);
 
-    dealii::TimerOutput timer(comm, log, dealii::TimerOutput::never, dealii::TimerOutput::wall_times);
+    // Timed on each rank by itself (no communicator): a failing run must be
+    // able to unwind without a collective call in the timer's destructor.
+    dealii::TimerOutput timer(log, dealii::TimerOutput::never, dealii::TimerOutput::wall_times);
     JsonValue           summary = JsonValue::object();
     summary["ember_version"]    = EMBER_VERSION;
     summary["scene"]            = scene.file();
@@ -318,7 +327,8 @@ namespace ember
           {
             if (root)
               study.write_csv(directory + "/convergence.csv");
-            study.print(log.get_stream(), options.deterministic || !root);
+            if (root)
+              study.print(std::cout, options.deterministic);
             results["convergence"] = study.to_json();
             const std::string failed = study.check_expected_rates(scene);
             if (!failed.empty())

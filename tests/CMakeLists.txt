@@ -1,1 +1,7 @@
-# tests are added by cmake/EmberTests.cmake helpers
+## Ember's test suite. `ctest -L quick` is the default suite (CI); `ctest -L long`
+## runs the longer studies. See cmake/EmberTests.cmake for the conventions.
+add_subdirectory(unit)
+add_subdirectory(heat)
+add_subdirectory(geometry)
+add_subdirectory(bad_input)
+add_subdirectory(cli)

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <regex>
 #include <sstream>
 
 namespace ember
@@ -105,11 +106,14 @@ namespace ember
     }
     try
       {
-        prm.parse_input(scene_file, "", true, false);
+        prm.parse_input(scene_file, "", false, false);
       }
     catch (const std::exception &e)
       {
-        throw InputError(deal_ii_message(e));
+        // deal.II says "Line <n> of file <f>: ..."; say "f:n: ..." like a compiler.
+        static const std::regex where_deal_ii_says("^Line <([0-9]+)> of file <([^>]*)>: ?");
+        throw InputError(
+          std::regex_replace(deal_ii_message(e), where_deal_ii_says, "$2:$1: "));
       }
     record_line_numbers();
 

@@ -48,8 +48,11 @@ namespace ember
   ConvergenceStudy::print(std::ostream &out, const bool deterministic) const
   {
     const auto r_l2 = rates("L2"), r_h1 = rates("H1"), r_inf = rates("Linf");
-    out << "Convergence (rates with respect to " << (rates_in_time ? "the time step" : "h")
-        << "):\n";
+    if (cycles.size() > 1)
+      out << "Convergence (rates with respect to " << (rates_in_time ? "the time step" : "h")
+          << "):\n";
+    else
+      out << "Errors against the exact solution:\n";
     char line[256];
     std::snprintf(line,
                   sizeof(line),

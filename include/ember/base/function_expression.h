@@ -21,6 +21,18 @@ namespace ember
   std::unique_ptr<dealii::FunctionParser<dim>>
   parse_function(const Scene &scene, const std::string &path);
 
+  /**
+   * A scalar function whose value is the expression at @p value_path and whose
+   * gradient is the comma-separated vector expression at @p gradient_path, or,
+   * where that is empty, the finite-difference gradient of the value. Exact
+   * gradients keep H1 errors free of the ~1e-11 differencing floor.
+   */
+  template <int dim>
+  std::unique_ptr<dealii::Function<dim>>
+  parse_function_with_gradient(const Scene &scene,
+                               const std::string &value_path,
+                               const std::string &gradient_path);
+
   /** Declare the global "Function constants" parameter. */
   void
   declare_function_constants(dealii::ParameterHandler &prm);

@@ -1,0 +1,147 @@
+// The contract of Basis<dim> as the weak forms use it, checked on the FE basis:
+// at every quadrature point the shape values sum to one and the gradients to
+// zero (partition of unity), the reconstructed field of interpolated linear
+// data is that linear function with its gradient, face normals are unit and
+// outward, and the quadrature weights add up to the domain's measure.
+// Also: the summary.json writer and the parameter-path helper.
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/lac/petsc_vector.h>
+
+#include <ember/base/json_writer.h>
+#include <ember/base/scene.h>
+#include <ember/discretization/basis.h>
+#include <ember/geometry/domain.h>
+#include <ember/simulation.h>
+
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+
+using namespace ember;
+
+template <int dim>
+void
+check_basis(const std::string &generator, const std::string &arguments, const unsigned int degree)
+{
+  {
+    std::ofstream prm("scene.prm");
+    prm << "set Dimension = " << dim << "\nsubsection Geometry\n  set Generator = " << generator
+        << "\n  set Generator arguments = " << arguments
+        << "\n  set Global refinement = 2\nend\nsubsection Discretization\n  set FE degree = "
+        << degree << "\nend\n";
+  }
+  dealii::ParameterHandler prm;
+  declare_all_parameters(prm);
+  const Scene       scene(prm, "scene.prm", {});
+  const Domain<dim> domain(scene, MPI_COMM_WORLD, 0, ".");
+  const auto        basis = create_basis<dim>(scene, domain);
+
+  // Interpolate the linear field 1 + x - 2 y (+ 3 z).
+  dealii::Tensor<1, dim> slope;
+  for (unsigned int d = 0; d < dim; ++d)
+    slope[d] = (d == 0 ? 1. : (d == 1 ? -2. : 3.));
+  struct Linear : dealii::Function<dim>
+  {
+    dealii::Tensor<1, dim> a;
+    double
+    value(const dealii::Point<dim> &p, unsigned int) const override
+    {
+      return 1 + a * p;
+    }
+  } linear;
+  linear.a = slope;
+  dealii::PETScWrappers::MPI::Vector owned(basis->locally_owned_dofs(), MPI_COMM_WORLD);
+  basis->interpolate(linear, owned);
+  dealii::PETScWrappers::MPI::Vector ghosted(basis->locally_owned_dofs(),
+                                             basis->locally_relevant_dofs(),
+                                             MPI_COMM_WORLD);
+  ghosted = owned;
+
+  double         unity = 0, gradient_sum = 0, value_error = 0, gradient_error = 0, measure = 0;
+  double         normal_error = 0, outward = 1;
+  ShapeData<dim> data;
+  for (const auto &cell : domain.triangulation().active_cell_iterators())
+    if (cell->is_locally_owned())
+      {
+        basis->reinit(cell, data);
+        for (unsigned int q = 0; q < data.n_points(); ++q)
+          {
+            double                 sum = 0, u = 0;
+            dealii::Tensor<1, dim> grad_sum, grad_u;
+            for (unsigned int i = 0; i < data.n_dofs(); ++i)
+              {
+                sum += data.values(i, q);
+                grad_sum += data.gradients(i, q);
+                const double c = ghosted(data.dof_indices[i]);
+                u += c * data.values(i, q);
+                grad_u += c * data.gradients(i, q);
+              }
+            unity          = std::max(unity, std::abs(sum - 1));
+            gradient_sum   = std::max(gradient_sum, grad_sum.norm());
+            value_error    = std::max(value_error, std::abs(u - linear.value(data.points[q], 0)));
+            gradient_error = std::max(gradient_error, (grad_u - slope).norm());
+            measure += data.JxW[q];
+          }
+        for (unsigned int f = 0; f < cell->n_faces(); ++f)
+          if (cell->face(f)->at_boundary())
+            {
+              basis->reinit_face(cell, f, data);
+              for (unsigned int q = 0; q < data.n_points(); ++q)
+                {
+                  normal_error = std::max(normal_error, std::abs(data.normals[q].norm() - 1));
+                  // Outward: the normal points away from the cell's centre.
+                  outward = std::min(outward, data.normals[q] * (data.points[q] - cell->center()));
+                }
+            }
+      }
+  const MPI_Comm comm = MPI_COMM_WORLD;
+  const auto report = [&](const char *what, const double local, const bool maximum) {
+    const double global = maximum ? dealii::Utilities::MPI::max(local, comm) :
+                                    dealii::Utilities::MPI::sum(local, comm);
+    if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
+      std::cout << "  " << std::left << std::setw(38) << what << std::scientific
+                << std::setprecision(3) << (std::abs(global) < 1e-12 ? 0.0 : global) << "\n";
+  };
+  if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
+    std::cout << dim << "d " << generator << ", " << basis->description() << ":\n";
+  report("max |sum_i phi_i - 1|", unity, true);
+  report("max |sum_i grad phi_i|", gradient_sum, true);
+  report("max |u_h - u| (linear u)", value_error, true);
+  report("max |grad u_h - grad u| (linear u)", gradient_error, true);
+  report("max ||n| - 1| on faces", normal_error, true);
+  report("min n . (x - cell centre) > 0", dealii::Utilities::MPI::min(outward, comm) > 0 ? 1.0 : 0.0, true);
+  report("sum of JxW (domain measure)", measure, false);
+}
+
+int
+main(int argc, char **argv)
+{
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  const bool root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
+
+  check_basis<2>("hyper_cube", "0 : 2 : false", 1); // measure 4
+  check_basis<2>("hyper_ball", "0, 0 : 1 : false", 2); // measure close to pi
+  check_basis<3>("hyper_cube", "0 : 1 : false", 2); // measure 1
+
+  if (root)
+    {
+      JsonValue json          = JsonValue::object();
+      json["name"]            = "a \"quoted\" name";
+      json["count"]           = 3;
+      json["ratio"]           = 0.25;
+      json["not a number"]    = std::nan("");
+      json["list"]            = std::vector<double>{1.5, 2.5};
+      json["nested"]["flag"]  = true;
+      std::cout << "JSON:\n";
+      json.write(std::cout);
+      std::cout << "\n";
+
+      const auto [sections, name] = split_parameter_path("Heat/Linear solver/ Solver ");
+      std::cout << "path: " << sections.size() << " sections, " << sections[0] << " | "
+                << sections[1] << " | name '" << name << "'\n";
+    }
+  return 0;
+}
