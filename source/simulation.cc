@@ -319,7 +319,11 @@ namespace ember
                 results["end_time"]   = time;
                 results["time_steps"] = steps;
                 for (const auto &p : physics)
-                  p->write_results(results);
+                  {
+                    p->write_results(results);
+                    for (const auto &[name, value] : p->monitored_values(monitor))
+                      results[name] = value;
+                  }
               }
           }
 

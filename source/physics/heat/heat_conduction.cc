@@ -428,7 +428,10 @@ namespace ember
               dealii::GridTools::find_active_cell_around_point(dealii::StaticMappingQ1<dim>::mapping,
                                                                context.domain.triangulation(),
                                                                points[p]);
-            if (cell_and_point.first->is_locally_owned())
+            // deal.II returns an invalid iterator for points outside this
+            // rank's part of the mesh.
+            if (cell_and_point.first.state() == dealii::IteratorState::valid &&
+                cell_and_point.first->is_locally_owned())
               {
                 basis->reinit(cell_and_point.first,
                               dealii::Quadrature<dim>(
@@ -491,8 +494,6 @@ namespace ember
     results["heat_linear_solves"]    = n_solves;
     results["heat_linear_iterations"] = linear_iterations;
     results["heat_last_iterations"]  = last_iterations;
-    for (const auto &[name, value] : monitored_values({}))
-      results[name] = value;
   }
 
   template class HeatConduction<2>;
