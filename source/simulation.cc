@@ -309,7 +309,10 @@ namespace ember
                 c.h            = domain->maximal_cell_diameter();
                 c.time_step    = transient ? time_step : 0.0;
                 c.n_dofs       = (*verified_physics)->n_unknowns();
-                c.errors       = (*verified_physics)->compute_errors(*exact, time);
+                {
+                  dealii::TimerOutput::Scope scope(timer, "verification");
+                  c.errors = (*verified_physics)->compute_errors(*exact, time);
+                }
                 c.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - cycle_start).count();
                 study.add(c);
               }

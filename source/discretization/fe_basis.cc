@@ -116,14 +116,18 @@ namespace ember
                        const dealii::Quadrature<dim> &points,
                        ShapeData<dim> &                data) const
   {
-    dealii::FEValues<dim> values(mapping,
-                                 fe,
-                                 points,
-                                 dealii::update_values | dealii::update_gradients |
-                                   dealii::update_quadrature_points | dealii::update_JxW_values);
+    // Loops over all cells with one rule (error norms) must not build an
+    // FEValues a cell: keep the last one while the rule stays the same.
+    if (!other_values || !(other_values->get_quadrature() == points))
+      other_values = std::make_unique<dealii::FEValues<dim>>(
+        mapping,
+        fe,
+        points,
+        dealii::update_values | dealii::update_gradients | dealii::update_quadrature_points |
+          dealii::update_JxW_values);
     const auto c = dof_cell(cell);
-    values.reinit(c);
-    copy_shape_data(values, c, data);
+    other_values->reinit(c);
+    copy_shape_data(*other_values, c, data);
     data.normals.clear();
   }
 
