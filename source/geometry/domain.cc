@@ -61,11 +61,12 @@ namespace ember
       read_mesh_file(scene, work_directory);
     else
       {
-        const std::string generator = trim(scene.get("Geometry/Generator"));
-        const std::string arguments = scene.get("Geometry/Generator arguments");
+        generator                   = trim(scene.get("Geometry/Generator"));
+        generator_arguments         = scene.get("Geometry/Generator arguments");
+        const std::string &arguments = generator_arguments;
         try
           {
-            dealii::GridGenerator::generate_from_name_and_arguments(tria, generator, arguments);
+            make_coarse_mesh(tria);
           }
         catch (const std::exception &e)
           {
@@ -96,8 +97,7 @@ namespace ember
           }
       }
 
-    const unsigned int refinements =
-      scene.get_integer("Geometry/Global refinement") + extra_refinements;
+    refinements = scene.get_integer("Geometry/Global refinement") + extra_refinements;
     tria.refine_global(refinements);
 
     // Boundary ids present anywhere on the mesh (each rank sees only its part).
@@ -146,11 +146,10 @@ namespace ember
     else if (extension != ".msh")
       scene.fail(parameter, "expected a gmsh .msh mesh or .geo script");
 
+    mesh_file = file;
     try
       {
-        dealii::GridIn<dim> grid_in(tria);
-        std::ifstream       in(file);
-        grid_in.read_msh(in);
+        make_coarse_mesh(tria);
       }
     catch (const std::exception &e)
       {
@@ -158,6 +157,33 @@ namespace ember
                                 "d gmsh mesh: " + deal_ii_message(e));
       }
     source = file;
+  }
+
+  template <int dim>
+  void
+  Domain<dim>::make_coarse_mesh(dealii::Triangulation<dim> &t) const
+  {
+    if (!mesh_file.empty())
+      {
+        dealii::GridIn<dim> grid_in(t);
+        std::ifstream       in(mesh_file);
+        grid_in.read_msh(in);
+      }
+    else
+      dealii::GridGenerator::generate_from_name_and_arguments(t, generator, generator_arguments);
+  }
+
+  template <int dim>
+  const dealii::Triangulation<dim> &
+  Domain<dim>::serial_triangulation() const
+  {
+    if (!serial)
+      {
+        serial = std::make_unique<dealii::Triangulation<dim>>();
+        make_coarse_mesh(*serial);
+        serial->refine_global(refinements);
+      }
+    return *serial;
   }
 
   template <int dim>

@@ -71,6 +71,27 @@ namespace ember
     interpolates() const = 0;
 
     /**
+     * Whether test and trial gradients differ (ShapeData::test_gradient), so
+     * that a symmetric weak form gives a nonsymmetric matrix.
+     */
+    virtual bool
+    corrects_test_gradients() const
+    {
+      return false;
+    }
+
+    /**
+     * Write the basis' own view of the field, if it has one (CRK: the
+     * particle cloud with u^h at each particle) as output number @p index.
+     */
+    virtual void
+    write_particles(const std::string & /*directory*/,
+                    unsigned int /*index*/,
+                    const dealii::PETScWrappers::MPI::Vector & /*coefficients*/,
+                    const std::string & /*name*/) const
+    {}
+
+    /**
      * Constraints that hold regardless of boundary conditions (hanging
      * nodes), and, when interpolates(), u = g on @p dirichlet_ids.
      */

@@ -28,6 +28,12 @@ namespace ember
     dealii::Table<2, double> values;
     /** gradients(i, q). */
     dealii::Table<2, dealii::Tensor<1, dim>> gradients;
+    /**
+     * Gradients of the test functions where they differ from the trial
+     * functions' (variationally consistent integration corrects the test
+     * gradients only); empty otherwise. Use test_gradient().
+     */
+    dealii::Table<2, dealii::Tensor<1, dim>> corrected_test_gradients;
     /** Outward unit normals (boundary faces only). */
     std::vector<dealii::Tensor<1, dim>> normals;
     /** A length for penalty terms: the cell size (FE) or support size (CRK). */
@@ -44,6 +50,14 @@ namespace ember
       return points.size();
     }
 
+    /** The gradient of test function i at point q. */
+    const dealii::Tensor<1, dim> &
+    test_gradient(const unsigned int i, const unsigned int q) const
+    {
+      return corrected_test_gradients.n_elements() > 0 ? corrected_test_gradients(i, q) :
+                                                         gradients(i, q);
+    }
+
     /** Size the tables for @p n_dofs unknowns at @p n_points points. */
     void
     resize(const unsigned int n_dofs, const unsigned int n_points)
@@ -53,6 +67,7 @@ namespace ember
       JxW.resize(n_points);
       values.reinit(n_dofs, n_points);
       gradients.reinit(n_dofs, n_points);
+      corrected_test_gradients.reinit(0, 0);
     }
   };
 } // namespace ember

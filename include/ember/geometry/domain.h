@@ -1,9 +1,11 @@
 #pragma once
 
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/parameter_handler.h>
 #include <deal.II/distributed/tria.h>
 
 #include <map>
+#include <memory>
 #include <set>
 #include <string>
 #include <vector>
@@ -51,6 +53,15 @@ namespace ember
     std::set<dealii::types::boundary_id>
     boundary_ids(const Scene &scene, const std::string &path) const;
 
+    /**
+     * The same mesh, whole, on every rank: a serial Triangulation made the
+     * same way and refined alike (built on first use). The particle layer
+     * takes its geometry (particles, in-domain distances) from it, so every
+     * rank sees the same particles whatever the partition.
+     */
+    const dealii::Triangulation<dim> &
+    serial_triangulation() const;
+
     /** The largest cell diameter (over all ranks). */
     double
     maximal_cell_diameter() const;
@@ -65,8 +76,17 @@ namespace ember
     std::map<std::string, dealii::types::boundary_id> names;
     std::set<dealii::types::boundary_id>              ids_on_mesh;
     std::string                                       source;
+    std::string                                       generator;
+    std::string                                       generator_arguments;
+    std::string                                       mesh_file; ///< the .msh read, if any
+    unsigned int                                      refinements = 0;
+    mutable std::unique_ptr<dealii::Triangulation<dim>> serial;
 
     void
     read_mesh_file(const Scene &scene, const std::string &work_directory);
+
+    /** Make the coarse mesh in @p t, from the generator or the mesh file. */
+    void
+    make_coarse_mesh(dealii::Triangulation<dim> &t) const;
   };
 } // namespace ember
