@@ -2,6 +2,7 @@
 
 #include <ember/base/scene.h>
 #include <ember/discretization/basis.h>
+#include <ember/discretization/crk_basis.h>
 #include <ember/discretization/fe_basis.h>
 #include <ember/geometry/domain.h>
 
@@ -13,8 +14,9 @@ namespace ember
     prm.enter_subsection("Discretization");
     prm.declare_entry("Method",
                       "fe",
-                      dealii::Patterns::Selection("fe"),
-                      "The basis of every field: fe (Lagrange finite elements FE_Q).");
+                      dealii::Patterns::Selection("fe|crk"),
+                      "The basis of every field: fe (Lagrange finite elements FE_Q) or crk "
+                      "(conforming reproducing kernel particles, see the CRK subsection).");
     prm.declare_entry("FE degree",
                       "1",
                       dealii::Patterns::Integer(1, 6),
@@ -22,7 +24,9 @@ namespace ember
     prm.declare_entry("Quadrature points",
                       "0",
                       dealii::Patterns::Integer(0, 12),
-                      "Gauss points per direction of the cell quadrature; 0 picks degree + 1.");
+                      "Gauss points per direction of the cell quadrature; 0 picks FE degree + 1, "
+                      "or CRK basis degree + 2.");
+    CRKBasis<2>::declare_parameters(prm);
     prm.leave_subsection();
   }
 
@@ -36,6 +40,8 @@ namespace ember
       static_cast<unsigned int>(scene.get_integer("Discretization/Quadrature points"));
     if (method == "fe")
       return std::make_unique<FEBasis<dim>>(domain, degree, points);
+    if (method == "crk")
+      return std::make_unique<CRKBasis<dim>>(scene, domain);
     scene.fail("Discretization/Method", "no such method");
   }
 

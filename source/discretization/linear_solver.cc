@@ -48,7 +48,8 @@ namespace ember
   LinearSolver::solve(const dealii::PETScWrappers::MPI::SparseMatrix &matrix,
                       dealii::PETScWrappers::MPI::Vector &            x,
                       const dealii::PETScWrappers::MPI::Vector &      b,
-                      const bool                                      matrix_changed)
+                      const bool                                      matrix_changed,
+                      const bool                                      symmetric)
   {
     const double b_norm = b.l2_norm();
     if (b_norm == 0)
@@ -62,19 +63,28 @@ namespace ember
         if (solver_type == "mumps")
           {
             dealii::PETScWrappers::SparseDirectMUMPS direct(control, mpi_communicator);
-            direct.set_symmetric_mode(true);
+            direct.set_symmetric_mode(symmetric);
             direct.solve(matrix, x, b);
             return 1;
           }
         if (matrix_changed || !amg)
           {
             dealii::PETScWrappers::PreconditionBoomerAMG::AdditionalData data;
-            data.symmetric_operator = true;
+            data.symmetric_operator = symmetric;
             amg = std::make_unique<dealii::PETScWrappers::PreconditionBoomerAMG>();
             amg->initialize(matrix, data);
           }
-        dealii::PETScWrappers::SolverCG cg(control, mpi_communicator);
-        cg.solve(matrix, x, b, *amg);
+        if (symmetric)
+          {
+            dealii::PETScWrappers::SolverCG cg(control, mpi_communicator);
+            cg.solve(matrix, x, b, *amg);
+          }
+        else
+          {
+            dealii::PETScWrappers::SolverGMRES gmres(
+              control, mpi_communicator, dealii::PETScWrappers::SolverGMRES::AdditionalData(100));
+            gmres.solve(matrix, x, b, *amg);
+          }
       }
     catch (const dealii::SolverControl::NoConvergence &e)
       {

@@ -59,7 +59,10 @@ namespace ember
     dealii::DataOut<dim> data_out;
     data_out.attach_triangulation(domain.triangulation());
     for (const auto &p : physics)
-      p->add_output(data_out);
+      {
+        p->add_output(data_out);
+        p->write_particle_output(directory, index);
+      }
 
     // Which rank owns each cell, for looking at the partition.
     dealii::Vector<float> subdomain(domain.triangulation().n_active_cells());

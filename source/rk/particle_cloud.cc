@@ -236,7 +236,7 @@ namespace ember
 
     template <int dim>
     std::vector<unsigned int>
-    ParticleCloud<dim>::particles_near(const dealii::BoundingBox<dim> &box) const
+    ParticleCloud<dim>::particles_near(const dealii::BoundingBox<dim> &box, const bool box_support) const
     {
       // Candidates within the box grown by the largest support, then the
       // exact test: distance from the site to the box below the own support.
@@ -251,15 +251,16 @@ namespace ember
       for (const unsigned int i :
            index->tree | bgi::adaptors::queried(bgi::intersects(dealii::BoundingBox<dim>(corners))))
         {
-          double distance_squared = 0;
+          double distance_squared = 0, largest_gap = 0;
           for (unsigned int d = 0; d < dim; ++d)
             {
               const double below = box.get_boundary_points().first[d] - positions[i][d];
               const double above = positions[i][d] - box.get_boundary_points().second[d];
               const double gap   = std::max({below, above, 0.0});
               distance_squared += gap * gap;
+              largest_gap = std::max(largest_gap, gap);
             }
-          if (distance_squared < supports[i] * supports[i])
+          if (box_support ? largest_gap < supports[i] : distance_squared < supports[i] * supports[i])
             near.push_back(i);
         }
       std::sort(near.begin(), near.end());

@@ -33,12 +33,14 @@ namespace ember
      * the previous call, so the preconditioner or factorization is rebuilt.
      * Returns the number of iterations (1 for MUMPS). A solve that does not
      * reach the tolerance throws RunError naming the physics and the remedy.
+     * A nonsymmetric matrix (@p symmetric false) takes GMRES instead of CG.
      */
     unsigned int
     solve(const dealii::PETScWrappers::MPI::SparseMatrix &matrix,
           dealii::PETScWrappers::MPI::Vector &            x,
           const dealii::PETScWrappers::MPI::Vector &      b,
-          bool                                            matrix_changed);
+          bool                                            matrix_changed,
+          bool                                            symmetric = true);
 
     /** "cg-amg" or "mumps". */
     const std::string &

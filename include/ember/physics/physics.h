@@ -92,6 +92,11 @@ namespace ember
     add_output(dealii::DataOut<dim> & /*data_out*/) const
     {}
 
+    /** Write output that is not a mesh field (a particle cloud) as number @p index. */
+    virtual void
+    write_particle_output(const std::string & /*directory*/, unsigned int /*index*/) const
+    {}
+
     /**
      * Monitored values for the time series: name and value pairs, the same
      * on every rank (values at @p points and field statistics).

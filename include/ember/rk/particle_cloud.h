@@ -62,9 +62,12 @@ namespace ember
       const dealii::IndexSet &
       locally_owned() const;
 
-      /** Particles whose spherical support (radius a_I) meets @p box. */
+      /**
+       * Particles whose support meets @p box: the ball of radius a_I, or with
+       * @p box_support the cube of half-width a_I (tensor-product windows).
+       */
       std::vector<unsigned int>
-      particles_near(const dealii::BoundingBox<dim> &box) const;
+      particles_near(const dealii::BoundingBox<dim> &box, bool box_support = false) const;
 
       /**
        * Starting points of in-domain paths from each particle: the serial

@@ -206,7 +206,8 @@ namespace ember
     }
     {
       dealii::TimerOutput::Scope scope(context.timer, "heat: solve");
-      last_iterations = linear_solver->solve(system_matrix, solution, system_rhs, rebuild_matrix);
+      last_iterations = linear_solver->solve(
+        system_matrix, solution, system_rhs, rebuild_matrix, !basis->corrects_test_gradients());
       linear_iterations += last_iterations;
       ++n_solves;
       constraints.distribute(solution);
@@ -277,7 +278,7 @@ namespace ember
               for (unsigned int i = 0; i < n; ++i)
                 {
                   const double  v_i      = cell_data.values(i, q);
-                  const auto &  grad_v_i = cell_data.gradients(i, q);
+                  const auto &  grad_v_i = cell_data.test_gradient(i, q);
                   for (unsigned int j = 0; j < n; ++j)
                     local_matrix(i, j) += (mass * v_i * cell_data.values(j, q) +
                                            th * k * (grad_v_i * cell_data.gradients(j, q))) *
@@ -404,6 +405,13 @@ namespace ember
   HeatConduction<dim>::add_output(dealii::DataOut<dim> &data_out) const
   {
     basis->add_to_output(data_out, ghosted, "temperature");
+  }
+
+  template <int dim>
+  void
+  HeatConduction<dim>::write_particle_output(const std::string &directory, const unsigned int index) const
+  {
+    basis->write_particles(directory, index, ghosted, "temperature");
   }
 
   template <int dim>

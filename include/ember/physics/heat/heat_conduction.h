@@ -51,6 +51,8 @@ namespace ember
     n_unknowns() const override;
     void
     add_output(dealii::DataOut<dim> &data_out) const override;
+    void
+    write_particle_output(const std::string &directory, unsigned int index) const override;
     std::vector<std::pair<std::string, double>>
     monitored_values(const std::vector<dealii::Point<dim>> &points) const override;
     ErrorNorms

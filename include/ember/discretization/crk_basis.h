@@ -1,0 +1,134 @@
+#pragma once
+
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/mapping_q.h>
+
+#include <ember/discretization/basis.h>
+#include <ember/rk/domain_distance.h>
+#include <ember/rk/particle_cloud.h>
+#include <ember/rk/reproducing_kernel.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace ember
+{
+  class Scene;
+
+  /**
+   * Conforming reproducing kernel particles as a Basis: the unknowns are the
+   * coefficients of Psi_I, evaluated at the quadrature points of deal.II's
+   * cells. Windows measure distance in one of three ways (Kernel distance):
+   * euclidean, graph (in-domain shortest paths, supports never cross a crack
+   * or hole) or visibility (cut where the segment to the particle leaves the
+   * domain). With Integration = vci the test-function gradients are corrected
+   * so that the cell quadrature satisfies the discrete divergence identities
+   * of the patch test exactly.
+   */
+  template <int dim>
+  class CRKBasis : public Basis<dim>
+  {
+  public:
+    using typename Basis<dim>::cell_iterator;
+
+    static void
+    declare_parameters(dealii::ParameterHandler &prm);
+
+    CRKBasis(const Scene &scene, const Domain<dim> &domain);
+
+    std::string
+    method() const override;
+    std::string
+    description() const override;
+    dealii::types::global_dof_index
+    n_dofs() const override;
+    const dealii::IndexSet &
+    locally_owned_dofs() const override;
+    const dealii::IndexSet &
+    locally_relevant_dofs() const override;
+
+    void
+    reinit(const cell_iterator &cell, ShapeData<dim> &data) const override;
+    void
+    reinit(const cell_iterator &            cell,
+           const dealii::Quadrature<dim> &quadrature,
+           ShapeData<dim> &                data) const override;
+    void
+    reinit_face(const cell_iterator &cell, unsigned int face_no, ShapeData<dim> &data) const override;
+
+    bool
+    interpolates() const override;
+    bool
+    corrects_test_gradients() const override;
+    void
+    make_constraints(const std::set<dealii::types::boundary_id> &dirichlet_ids,
+                     const dealii::Function<dim> &               boundary_value,
+                     dealii::AffineConstraints<double> &         constraints) const override;
+    void
+    interpolate(const dealii::Function<dim> &       f,
+                dealii::PETScWrappers::MPI::Vector &coefficients) const override;
+    void
+    add_to_output(dealii::DataOut<dim> &                    data_out,
+                  const dealii::PETScWrappers::MPI::Vector &coefficients,
+                  const std::string &                       name) const override;
+    void
+    write_particles(const std::string &                       directory,
+                    unsigned int                              index,
+                    const dealii::PETScWrappers::MPI::Vector &coefficients,
+                    const std::string &                       name) const override;
+    const dealii::Quadrature<dim> &
+    cell_quadrature() const override;
+
+    const rk::ParticleCloud<dim> &
+    particles() const;
+
+  private:
+    const Domain<dim> &                  domain;
+    std::string                          distance_type;
+    bool                                 vci;
+    double                               normalized_support;
+    std::unique_ptr<rk::ParticleCloud<dim>> cloud;
+    std::unique_ptr<rk::GraphDistance<dim>> graph;
+    std::unique_ptr<rk::Visibility<dim>>    visibility;
+    std::unique_ptr<rk::ReproducingKernel<dim>> kernel;
+
+    dealii::MappingQ<dim>   mapping;
+    dealii::FE_Q<dim>       q1;
+    dealii::QGauss<dim>     quadrature;
+    dealii::QGauss<dim - 1> face_quadrature;
+    mutable dealii::FEValues<dim>     cell_values;
+    mutable dealii::FEFaceValues<dim> face_values;
+    mutable std::unique_ptr<dealii::FEValues<dim>> other_values;
+
+    dealii::IndexSet owned;
+    dealii::IndexSet relevant;
+
+    /** For each locally owned cell (by active index): particles that may touch it. */
+    std::vector<std::vector<unsigned int>> candidates;
+    /** ... its vertices in the serial mesh (graph distances). */
+    std::vector<std::vector<unsigned int>> serial_vertices;
+    /** ... boundary faces near it (visibility). */
+    std::vector<std::vector<unsigned int>> blocking_faces;
+
+    /** VCI coefficients: eta(I)[k * dim + j]. */
+    std::vector<std::vector<double>> eta;
+    /** Windows phi_I at the points of the last evaluation (VCI only). */
+    mutable dealii::Table<2, double> window_values;
+    unsigned int                     n_vci_monomials = 0;
+
+    /** Output of u^h at the mesh vertices. */
+    mutable dealii::DoFHandler<dim>                          output_dofs;
+    mutable dealii::PETScWrappers::MPI::Vector               output_values;
+
+    /** Fill @p data at the points of @p values (reinit'ed on @p cell). */
+    void
+    evaluate(const cell_iterator &cell, const dealii::FEValuesBase<dim> &values, ShapeData<dim> &data) const;
+
+    void
+    compute_vci_corrections();
+  };
+} // namespace ember

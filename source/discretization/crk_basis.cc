@@ -1,0 +1,631 @@
+#include <deal.II/base/mpi.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/grid/grid_tools.h>
+#include <deal.II/grid/grid_tools_cache.h>
+#include <deal.II/numerics/rtree.h>
+
+#include <ember/base/input_error.h>
+#include <ember/base/scene.h>
+#include <ember/discretization/crk_basis.h>
+#include <ember/geometry/domain.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <sstream>
+
+namespace ember
+{
+  template <int dim>
+  void
+  CRKBasis<dim>::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    using namespace dealii::Patterns;
+    prm.enter_subsection("CRK");
+    prm.declare_entry("Basis degree",
+                      "1",
+                      Integer(1, 2),
+                      "Degree of the complete monomial basis the kernels reproduce: 1 linear, 2 quadratic.");
+    prm.declare_entry("Kernel", "cubic spline", Selection("cubic spline|quintic spline"), "Window function.");
+    prm.declare_entry("Support shape",
+                      "spherical",
+                      Selection("spherical|tensor product"),
+                      "spherical: phi(r / a); tensor product: prod_d phi(|x_d - x_Id| / a) (euclidean only).");
+    prm.declare_entry("Normalized support size",
+                      "0",
+                      Double(0),
+                      "c in a_I = c h_I; 0 picks 2 for the linear and 3 for the quadratic basis.");
+    prm.declare_entry("Kernel distance",
+                      "euclidean",
+                      Selection("euclidean|graph|visibility"),
+                      "How windows measure distance: euclidean |x - x_I|; graph: shortest paths "
+                      "through the mesh (supports never cross cracks, slits or holes); visibility: "
+                      "windows cut where the segment to the particle leaves the domain.");
+    prm.declare_entry("Integration",
+                      "gauss",
+                      Selection("gauss|vci"),
+                      "gauss: plain cell quadrature; vci: variationally consistent integration "
+                      "(corrected test gradients pass the patch test of the basis degree).");
+    prm.declare_entry("Particle degree",
+                      "1",
+                      Integer(1, 4),
+                      "Particles sit at the support points of FE_Q of this degree (1: mesh vertices).");
+    prm.declare_entry("Jitter",
+                      "0",
+                      Double(0, 0.45),
+                      "Move interior particles randomly by up to this fraction of their spacing.");
+    prm.declare_entry("Jitter seed", "1", Integer(0), "Seed of the jitter's random numbers.");
+    prm.leave_subsection();
+  }
+
+  template <int dim>
+  CRKBasis<dim>::CRKBasis(const Scene &scene, const Domain<dim> &domain)
+    : domain(domain)
+    , distance_type(scene.get("Discretization/CRK/Kernel distance"))
+    , vci(scene.get("Discretization/CRK/Integration") == "vci")
+    , mapping(scene.get_integer("Discretization/CRK/Basis degree"))
+    , q1(1)
+    , quadrature(scene.get_integer("Discretization/Quadrature points") > 0 ?
+                   scene.get_integer("Discretization/Quadrature points") :
+                   scene.get_integer("Discretization/CRK/Basis degree") + 2)
+    , face_quadrature(quadrature.size() > 0 ?
+                        static_cast<unsigned int>(std::round(std::pow(quadrature.size(), 1.0 / dim))) :
+                        1)
+    , cell_values(mapping,
+                  q1,
+                  quadrature,
+                  dealii::update_values | dealii::update_gradients | dealii::update_quadrature_points |
+                    dealii::update_JxW_values)
+    , face_values(mapping,
+                  q1,
+                  face_quadrature,
+                  dealii::update_values | dealii::update_gradients | dealii::update_quadrature_points |
+                    dealii::update_JxW_values | dealii::update_normal_vectors)
+    , output_dofs(domain.triangulation())
+  {
+    const unsigned int order   = scene.get_integer("Discretization/CRK/Basis degree");
+    const auto         support = scene.get("Discretization/CRK/Support shape") == "spherical" ?
+                                   rk::ReproducingKernel<dim>::Support::spherical :
+                                   rk::ReproducingKernel<dim>::Support::tensor_product;
+    if (support == rk::ReproducingKernel<dim>::Support::tensor_product && distance_type != "euclidean")
+      scene.fail("Discretization/CRK/Support shape",
+                 "tensor product supports need Kernel distance = euclidean");
+    normalized_support = scene.get_double("Discretization/CRK/Normalized support size");
+    if (normalized_support == 0)
+      normalized_support = order == 1 ? 2.0 : 3.0;
+    kernel = std::make_unique<rk::ReproducingKernel<dim>>(
+      order, rk::Kernel(rk::Kernel::from_name(scene.get("Discretization/CRK/Kernel"))), support);
+
+    cloud = std::make_unique<rk::ParticleCloud<dim>>(domain,
+                                                     scene.get_integer("Discretization/CRK/Particle degree"),
+                                                     scene.get_double("Discretization/CRK/Jitter"),
+                                                     scene.get_integer("Discretization/CRK/Jitter seed"),
+                                                     normalized_support);
+    const auto &serial = domain.serial_triangulation();
+    if (distance_type == "graph")
+      graph = std::make_unique<rk::GraphDistance<dim>>(serial, *cloud);
+    if (distance_type == "visibility")
+      visibility = std::make_unique<rk::Visibility<dim>>(serial);
+
+    // The serial twin of each owned cell, found by its centre.
+    std::vector<dealii::Point<dim>>                                     centres;
+    std::vector<typename dealii::Triangulation<dim>::active_cell_iterator> serial_cells;
+    for (const auto &cell : serial.active_cell_iterators())
+      {
+        centres.push_back(cell->center());
+        serial_cells.push_back(cell);
+      }
+    const auto tree = dealii::pack_rtree_of_indices(centres);
+    namespace bgi   = boost::geometry::index;
+
+    const auto &tria = domain.triangulation();
+    candidates.resize(tria.n_active_cells());
+    serial_vertices.resize(tria.n_active_cells());
+    blocking_faces.resize(tria.n_active_cells());
+    owned = cloud->locally_owned();
+    relevant.set_size(cloud->size());
+    relevant.add_indices(owned);
+    for (const auto &cell : tria.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          const unsigned int c = cell->active_cell_index();
+          for (const unsigned int i : tree | bgi::adaptors::queried(bgi::nearest(cell->center(), 1)))
+            for (const unsigned int v : cell->vertex_indices())
+              serial_vertices[c].push_back(serial_cells[i]->vertex_index(v));
+
+          // Curved cells may bulge past their vertices' box: grow it a little.
+          auto box     = cell->bounding_box();
+          auto corners = box.get_boundary_points();
+          for (unsigned int d = 0; d < dim; ++d)
+            {
+              corners.first[d] -= 0.1 * cell->diameter();
+              corners.second[d] += 0.1 * cell->diameter();
+            }
+          box = dealii::BoundingBox<dim>(corners);
+          if (graph)
+            {
+              // Particles whose in-domain distance to a vertex is below a_I.
+              for (const unsigned int v : serial_vertices[c])
+                for (const auto &[I, d] : graph->at_vertex(v))
+                  if (d < cloud->support(I))
+                    candidates[c].push_back(I);
+              std::sort(candidates[c].begin(), candidates[c].end());
+              candidates[c].erase(std::unique(candidates[c].begin(), candidates[c].end()),
+                                  candidates[c].end());
+            }
+          else
+            candidates[c] =
+              cloud->particles_near(box, support == rk::ReproducingKernel<dim>::Support::tensor_product);
+          if (visibility)
+            blocking_faces[c] =
+              visibility->faces_near(corners.first, corners.second, cloud->max_support());
+          for (const unsigned int I : candidates[c])
+            relevant.add_index(I);
+        }
+    relevant.compress();
+
+    output_dofs.distribute_dofs(q1);
+    if (vci)
+      compute_vci_corrections();
+  }
+
+  template <int dim>
+  void
+  CRKBasis<dim>::evaluate(const cell_iterator &            cell,
+                          const dealii::FEValuesBase<dim> &values,
+                          ShapeData<dim> &                 data) const
+  {
+    const unsigned int c    = cell->active_cell_index();
+    const auto &       cand = candidates[c];
+    const unsigned int n    = cand.size();
+    const unsigned int nq   = values.n_quadrature_points;
+    data.resize(n, nq);
+    for (unsigned int i = 0; i < n; ++i)
+      data.dof_indices[i] = cand[i];
+    data.length_scale = 0;
+    for (const unsigned int I : cand)
+      data.length_scale = std::max(data.length_scale, cloud->support(I));
+    if (n == 0)
+      throw RunError("CRK: no particle reaches the cell at " + dealii::Utilities::to_string(cell->center()[0]) +
+                     ", ...: raise Discretization/CRK/Normalized support size");
+
+    // In-domain distances of the cell's vertices to its candidates.
+    const unsigned int  n_vertices = cell->n_vertices();
+    std::vector<double> vertex_distance;
+    if (graph)
+      {
+        vertex_distance.resize(n_vertices * n);
+        for (unsigned int v = 0; v < n_vertices; ++v)
+          {
+            const auto &reach = graph->at_vertex(serial_vertices[c][v]);
+            for (unsigned int i = 0; i < n; ++i)
+              {
+                const auto it = std::lower_bound(reach.begin(), reach.end(), std::make_pair(cand[i], 0.0));
+                vertex_distance[v * n + i] =
+                  (it != reach.end() && it->first == cand[i]) ? it->second : 10 * cloud->support(cand[i]);
+              }
+          }
+      }
+
+    std::vector<rk::Neighbor<dim>>      neighbors(n);
+    std::vector<double>                 psi;
+    std::vector<dealii::Tensor<1, dim>> grad_psi;
+    const bool correct = vci && !eta.empty();
+    if (correct)
+      data.corrected_test_gradients.reinit(n, nq);
+    if (vci)
+      window_values.reinit(n, nq);
+    for (unsigned int q = 0; q < nq; ++q)
+      {
+        const dealii::Point<dim> x = values.quadrature_point(q);
+        data.points[q]             = x;
+        data.JxW[q]                = values.JxW(q);
+        for (unsigned int i = 0; i < n; ++i)
+          {
+            auto &nb   = neighbors[i];
+            nb.offset  = x - cloud->position(cand[i]);
+            nb.support = cloud->support(cand[i]);
+            if (graph)
+              {
+                nb.distance          = 0;
+                nb.distance_gradient = dealii::Tensor<1, dim>();
+                for (unsigned int v = 0; v < n_vertices; ++v)
+                  {
+                    nb.distance += values.shape_value(v, q) * vertex_distance[v * n + i];
+                    nb.distance_gradient += values.shape_grad(v, q) * vertex_distance[v * n + i];
+                  }
+              }
+            else
+              {
+                nb.distance          = nb.offset.norm();
+                nb.distance_gradient = nb.distance > 0 ? nb.offset / nb.distance : dealii::Tensor<1, dim>();
+                if (visibility &&
+                    visibility->blocked(cloud->position(cand[i]), x, blocking_faces[c]))
+                  nb.distance = 2 * nb.support; // the window is cut here
+              }
+          }
+        const double rcond = kernel->evaluate(neighbors, psi, grad_psi);
+        if (rcond < 1e-12)
+          {
+            std::ostringstream where;
+            where << "CRK: the moment matrix is " << (rcond == 0 ? "singular" : "ill-conditioned")
+                  << " (reciprocal condition " << rcond << ") at x = (" << x
+                  << "): too few particles cover this point; raise Discretization/CRK/Normalized "
+                     "support size (now "
+                  << normalized_support << ")";
+            throw RunError(where.str());
+          }
+        for (unsigned int i = 0; i < n; ++i)
+          {
+            data.values(i, q)    = psi[i];
+            data.gradients(i, q) = grad_psi[i];
+          }
+        if (vci)
+          for (unsigned int i = 0; i < n; ++i)
+            {
+              double                 phi;
+              dealii::Tensor<1, dim> grad_phi;
+              kernel->window(neighbors[i], phi, grad_phi);
+              window_values(i, q) = phi;
+              if (!correct)
+                continue;
+              auto        g = grad_psi[i];
+              const auto &e = eta[cand[i]];
+              const auto  z = neighbors[i].offset / neighbors[i].support;
+              for (unsigned int k = 0; k < n_vci_monomials; ++k)
+                {
+                  const double qk = k == 0 ? 1.0 : z[k - 1];
+                  for (unsigned int j = 0; j < dim; ++j)
+                    g[j] += e[k * dim + j] * qk * phi;
+                }
+              data.corrected_test_gradients(i, q) = g;
+            }
+      }
+  }
+
+  template <int dim>
+  void
+  CRKBasis<dim>::compute_vci_corrections()
+  {
+    // For each particle I and test monomial p_l in {1} (linear) or {1, z}
+    // (quadratic), z = (x - x_I) / a_I, the corrected gradient
+    //   grad Psi_I + sum_k eta_Ik q_k phi_I
+    // must satisfy, with this very quadrature,
+    //   int (grad~ Psi_I) p_l + int Psi_I grad p_l = int_boundary Psi_I p_l n.
+    const unsigned int m = kernel->order() == 1 ? 1 : 1 + dim;
+    n_vci_monomials      = m;
+    const unsigned int        N = cloud->size();
+    std::vector<double>       A(N * m * m, 0.0), R(N * m * dim, 0.0);
+    ShapeData<dim>            data;
+    std::vector<double>       q(m);
+    for (const auto &cell : domain.triangulation().active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          reinit(cell, data);
+          for (unsigned int p = 0; p < data.n_points(); ++p)
+            for (unsigned int i = 0; i < data.n_dofs(); ++i)
+              {
+                const unsigned int I      = data.dof_indices[i];
+                const double       a      = cloud->support(I);
+                const auto         offset = data.points[p] - cloud->position(I);
+                const double       phi    = window_values(i, p); // as evaluated, any distance
+                for (unsigned int k = 0; k < m; ++k)
+                  q[k] = k == 0 ? 1.0 : offset[k - 1] / a;
+                const double w = data.JxW[p];
+                for (unsigned int l = 0; l < m; ++l)
+                  {
+                    for (unsigned int k = 0; k < m; ++k)
+                      A[(I * m + l) * m + k] += q[k] * q[l] * phi * w;
+                    for (unsigned int j = 0; j < dim; ++j)
+                      {
+                        const double dp = (l == 0 || l - 1 != j) ? 0.0 : 1.0 / a;
+                        R[(I * m + l) * dim + j] -=
+                          (data.gradients(i, p)[j] * q[l] + data.values(i, p) * dp) * w;
+                      }
+                  }
+              }
+          for (const unsigned int f : cell->face_indices())
+            if (cell->face(f)->at_boundary())
+              {
+                reinit_face(cell, f, data);
+                for (unsigned int p = 0; p < data.n_points(); ++p)
+                  for (unsigned int i = 0; i < data.n_dofs(); ++i)
+                    {
+                      const unsigned int I = data.dof_indices[i];
+                      const auto         z = (data.points[p] - cloud->position(I)) / cloud->support(I);
+                      for (unsigned int l = 0; l < m; ++l)
+                        {
+                          const double ql = l == 0 ? 1.0 : z[l - 1];
+                          for (unsigned int j = 0; j < dim; ++j)
+                            R[(I * m + l) * dim + j] +=
+                              data.values(i, p) * ql * data.normals[p][j] * data.JxW[p];
+                        }
+                    }
+              }
+        }
+    const MPI_Comm comm = domain.communicator();
+    MPI_Allreduce(MPI_IN_PLACE, A.data(), A.size(), MPI_DOUBLE, MPI_SUM, comm);
+    MPI_Allreduce(MPI_IN_PLACE, R.data(), R.size(), MPI_DOUBLE, MPI_SUM, comm);
+
+    eta.assign(N, std::vector<double>(m * dim, 0.0));
+    dealii::FullMatrix<double> a(m, m), inverse(m, m);
+    for (unsigned int I = 0; I < N; ++I)
+      {
+        if (A[I * m * m] == 0)
+          continue; // no quadrature point of any cell sees this particle
+        for (unsigned int l = 0; l < m; ++l)
+          for (unsigned int k = 0; k < m; ++k)
+            a(l, k) = A[(I * m + l) * m + k];
+        inverse.invert(a);
+        for (unsigned int k = 0; k < m; ++k)
+          for (unsigned int j = 0; j < dim; ++j)
+            {
+              double v = 0;
+              for (unsigned int l = 0; l < m; ++l)
+                v += inverse(k, l) * R[(I * m + l) * dim + j];
+              eta[I][k * dim + j] = v;
+            }
+      }
+  }
+
+  template <int dim>
+  std::string
+  CRKBasis<dim>::method() const
+  {
+    return "crk";
+  }
+
+  template <int dim>
+  std::string
+  CRKBasis<dim>::description() const
+  {
+    std::ostringstream s;
+    s << "CRK " << (kernel->order() == 1 ? "linear" : "quadratic") << ", " << cloud->size()
+      << " particles, a = " << normalized_support << " h, " << distance_type << " distance, "
+      << (vci ? "VCI" : "Gauss") << " " << quadrature.size() << " points a cell";
+    return s.str();
+  }
+
+  template <int dim>
+  dealii::types::global_dof_index
+  CRKBasis<dim>::n_dofs() const
+  {
+    return cloud->size();
+  }
+
+  template <int dim>
+  const dealii::IndexSet &
+  CRKBasis<dim>::locally_owned_dofs() const
+  {
+    return owned;
+  }
+
+  template <int dim>
+  const dealii::IndexSet &
+  CRKBasis<dim>::locally_relevant_dofs() const
+  {
+    return relevant;
+  }
+
+  template <int dim>
+  void
+  CRKBasis<dim>::reinit(const cell_iterator &cell, ShapeData<dim> &data) const
+  {
+    cell_values.reinit(cell);
+    evaluate(cell, cell_values, data);
+    data.normals.clear();
+  }
+
+  template <int dim>
+  void
+  CRKBasis<dim>::reinit(const cell_iterator &            cell,
+                        const dealii::Quadrature<dim> &points,
+                        ShapeData<dim> &                data) const
+  {
+    if (!other_values || !(other_values->get_quadrature() == points))
+      other_values = std::make_unique<dealii::FEValues<dim>>(
+        mapping,
+        q1,
+        points,
+        dealii::update_values | dealii::update_gradients | dealii::update_quadrature_points |
+          dealii::update_JxW_values);
+    other_values->reinit(cell);
+    evaluate(cell, *other_values, data);
+    data.normals.clear();
+  }
+
+  template <int dim>
+  void
+  CRKBasis<dim>::reinit_face(const cell_iterator &cell, const unsigned int face_no, ShapeData<dim> &data) const
+  {
+    face_values.reinit(cell, face_no);
+    evaluate(cell, face_values, data);
+    data.normals.resize(face_values.n_quadrature_points);
+    for (unsigned int q = 0; q < face_values.n_quadrature_points; ++q)
+      data.normals[q] = face_values.normal_vector(q);
+    // Nitsche's boundary terms use the plain gradients.
+    data.corrected_test_gradients.reinit(0, 0);
+  }
+
+  template <int dim>
+  bool
+  CRKBasis<dim>::interpolates() const
+  {
+    return false;
+  }
+
+  template <int dim>
+  bool
+  CRKBasis<dim>::corrects_test_gradients() const
+  {
+    return vci;
+  }
+
+  template <int dim>
+  void
+  CRKBasis<dim>::make_constraints(const std::set<dealii::types::boundary_id> &,
+                                  const dealii::Function<dim> &,
+                                  dealii::AffineConstraints<double> &constraints) const
+  {
+    constraints.clear();
+    constraints.reinit(relevant);
+    constraints.close();
+  }
+
+  template <int dim>
+  void
+  CRKBasis<dim>::interpolate(const dealii::Function<dim> &       f,
+                             dealii::PETScWrappers::MPI::Vector &coefficients) const
+  {
+    // Coefficients from the particles' values: the reconstruction reproduces
+    // f exactly where f is a polynomial of the basis degree, and approximates
+    // it to that order elsewhere.
+    for (const auto I : owned)
+      coefficients(I) = f.value(cloud->position(I));
+    coefficients.compress(dealii::VectorOperation::insert);
+  }
+
+  template <int dim>
+  void
+  CRKBasis<dim>::add_to_output(dealii::DataOut<dim> &                    data_out,
+                               const dealii::PETScWrappers::MPI::Vector &coefficients,
+                               const std::string &                       name) const
+  {
+    // u^h at the mesh vertices, as a Q1 field for the usual mesh output.
+    const MPI_Comm                     comm = domain.communicator();
+    dealii::IndexSet                   relevant_output;
+    dealii::DoFTools::extract_locally_relevant_dofs(output_dofs, relevant_output);
+    dealii::PETScWrappers::MPI::Vector owned_values(output_dofs.locally_owned_dofs(), comm);
+    const dealii::Quadrature<dim>      at_vertices(q1.get_unit_support_points());
+    ShapeData<dim>                     data;
+    std::vector<dealii::types::global_dof_index> indices(q1.n_dofs_per_cell());
+    for (const auto &cell : output_dofs.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          reinit(cell, at_vertices, data);
+          cell->get_dof_indices(indices);
+          for (unsigned int v = 0; v < indices.size(); ++v)
+            if (output_dofs.locally_owned_dofs().is_element(indices[v]))
+              {
+                double u = 0;
+                for (unsigned int i = 0; i < data.n_dofs(); ++i)
+                  u += coefficients(data.dof_indices[i]) * data.values(i, v);
+                owned_values(indices[v]) = u;
+              }
+        }
+    owned_values.compress(dealii::VectorOperation::insert);
+    output_values.reinit(output_dofs.locally_owned_dofs(), relevant_output, comm);
+    output_values = owned_values;
+    data_out.add_data_vector(output_dofs, output_values, name);
+  }
+
+  template <int dim>
+  void
+  CRKBasis<dim>::write_particles(const std::string &                       directory,
+                                 const unsigned int                        index,
+                                 const dealii::PETScWrappers::MPI::Vector &coefficients,
+                                 const std::string &                       name) const
+  {
+    // u^h at each owned particle, evaluated in an owned cell containing it.
+    const MPI_Comm               comm = domain.communicator();
+    const unsigned int           rank = dealii::Utilities::MPI::this_mpi_process(comm);
+    dealii::GridTools::Cache<dim> cache(domain.triangulation(), mapping);
+    std::vector<unsigned int>     ids;
+    std::vector<double>           u;
+    ShapeData<dim>                data;
+    typename dealii::Triangulation<dim>::active_cell_iterator hint;
+    for (const auto I : owned)
+      {
+        double value = std::numeric_limits<double>::quiet_NaN();
+        const auto first = dealii::GridTools::find_active_cell_around_point(cache, cloud->position(I), hint);
+        std::vector<std::pair<typename dealii::Triangulation<dim>::active_cell_iterator, dealii::Point<dim>>> found;
+        if (first.first.state() == dealii::IteratorState::valid)
+          for (const auto &candidate : dealii::GridTools::find_all_active_cells_around_point(
+                 mapping, domain.triangulation(), cloud->position(I), 1e-10, first))
+            if (candidate.first->is_locally_owned())
+              found.push_back(candidate);
+        if (!found.empty())
+          {
+            hint = found.front().first;
+            const std::vector<dealii::Point<dim>> unit_point(1, found.front().second);
+            reinit(found.front().first, dealii::Quadrature<dim>(unit_point, std::vector<double>(1, 1.0)), data);
+            value = 0;
+            for (unsigned int i = 0; i < data.n_dofs(); ++i)
+              value += coefficients(data.dof_indices[i]) * data.values(i, 0);
+          }
+        ids.push_back(I);
+        u.push_back(value);
+      }
+
+    const std::string piece = "particles_" + dealii::Utilities::int_to_string(index, 4) + "." +
+                              dealii::Utilities::int_to_string(rank, 4) + ".vtu";
+    std::ofstream out(directory + "/" + piece);
+    out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\">\n"
+        << "<UnstructuredGrid><Piece NumberOfPoints=\"" << ids.size() << "\" NumberOfCells=\""
+        << ids.size() << "\">\n<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+    out.precision(12);
+    for (const unsigned int I : ids)
+      {
+        for (unsigned int d = 0; d < 3; ++d)
+          out << (d < dim ? cloud->position(I)[d] : 0.0) << ' ';
+        out << '\n';
+      }
+    out << "</DataArray></Points>\n<Cells><DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n";
+    for (unsigned int k = 0; k < ids.size(); ++k)
+      out << k << ' ';
+    out << "\n</DataArray><DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">\n";
+    for (unsigned int k = 0; k < ids.size(); ++k)
+      out << k + 1 << ' ';
+    out << "\n</DataArray><DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
+    for (unsigned int k = 0; k < ids.size(); ++k)
+      out << "1 ";
+    out << "\n</DataArray></Cells>\n<PointData Scalars=\"" << name << "\">\n";
+    auto array = [&](const std::string &label, auto value_of) {
+      out << "<DataArray type=\"Float64\" Name=\"" << label << "\" format=\"ascii\">\n";
+      for (unsigned int k = 0; k < ids.size(); ++k)
+        out << value_of(k) << ' ';
+      out << "\n</DataArray>\n";
+    };
+    array(name, [&](unsigned int k) { return u[k]; });
+    array(name + "_coefficient", [&](unsigned int k) { return double(coefficients(ids[k])); });
+    array("volume", [&](unsigned int k) { return cloud->volume(ids[k]); });
+    array("support", [&](unsigned int k) { return cloud->support(ids[k]); });
+    array("id", [&](unsigned int k) { return double(ids[k]); });
+    array("rank", [&](unsigned int) { return double(rank); });
+    out << "</PointData>\n</Piece></UnstructuredGrid>\n</VTKFile>\n";
+
+    if (rank == 0)
+      {
+        std::ofstream record(directory + "/particles_" + dealii::Utilities::int_to_string(index, 4) + ".pvtu");
+        record << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PUnstructuredGrid\" version=\"0.1\">\n"
+               << "<PUnstructuredGrid GhostLevel=\"0\">\n<PPointData Scalars=\"" << name << "\">\n";
+        for (const std::string label :
+             {name, name + "_coefficient", std::string("volume"), std::string("support"), std::string("id"), std::string("rank")})
+          record << "<PDataArray type=\"Float64\" Name=\"" << label << "\"/>\n";
+        record << "</PPointData>\n<PPoints><PDataArray type=\"Float64\" NumberOfComponents=\"3\"/></PPoints>\n";
+        for (unsigned int r = 0; r < dealii::Utilities::MPI::n_mpi_processes(comm); ++r)
+          record << "<Piece Source=\"particles_" << dealii::Utilities::int_to_string(index, 4) << "."
+                 << dealii::Utilities::int_to_string(r, 4) << ".vtu\"/>\n";
+        record << "</PUnstructuredGrid>\n</VTKFile>\n";
+      }
+  }
+
+  template <int dim>
+  const dealii::Quadrature<dim> &
+  CRKBasis<dim>::cell_quadrature() const
+  {
+    return quadrature;
+  }
+
+  template <int dim>
+  const rk::ParticleCloud<dim> &
+  CRKBasis<dim>::particles() const
+  {
+    return *cloud;
+  }
+
+  template class CRKBasis<2>;
+  template class CRKBasis<3>;
+} // namespace ember
