@@ -75,7 +75,8 @@ namespace ember
     prm.declare_entry("Expected rates",
                       "",
                       dealii::Patterns::Anything(),
-                      "Rates the last cycle must show, e.g. 'L2=2, H1=1'; the run fails otherwise.");
+                      "Rates the last cycle must show: 'L2=2, H1=1' (each within the tolerance), "
+                      "'H1>=1' or 'L2<=0.1' (bounds, the tolerance allowed); the run fails otherwise.");
     prm.declare_entry("Rate tolerance",
                       "0.1",
                       dealii::Patterns::Double(0),

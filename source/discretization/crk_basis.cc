@@ -107,7 +107,17 @@ namespace ember
     if (distance_type == "graph")
       graph = std::make_unique<rk::GraphDistance<dim>>(serial, *cloud);
     if (distance_type == "visibility")
-      visibility = std::make_unique<rk::Visibility<dim>>(serial);
+      {
+        visibility = std::make_unique<rk::Visibility<dim>>(serial);
+        sight_origins.resize(cloud->size());
+        for (unsigned int I = 0; I < cloud->size(); ++I)
+          {
+            dealii::Point<dim> centre;
+            for (const auto &[v, d] : cloud->path_sources(I))
+              centre += serial.get_vertices()[v] / double(cloud->path_sources(I).size());
+            sight_origins[I] = cloud->position(I) + 1e-6 * (centre - cloud->position(I));
+          }
+      }
 
     // The serial twin of each owned cell, found by its centre.
     std::vector<dealii::Point<dim>>                                     centres;
@@ -242,7 +252,7 @@ namespace ember
                 nb.distance          = nb.offset.norm();
                 nb.distance_gradient = nb.distance > 0 ? nb.offset / nb.distance : dealii::Tensor<1, dim>();
                 if (visibility &&
-                    visibility->blocked(cloud->position(cand[i]), x, blocking_faces[c]))
+                    visibility->blocked(sight_origins[cand[i]], x, blocking_faces[c]))
                   nb.distance = 2 * nb.support; // the window is cut here
               }
           }

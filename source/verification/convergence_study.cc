@@ -159,20 +159,43 @@ namespace ember
       return "";
     if (cycles.size() < 2)
       scene.fail("Verification/Expected rates", "checking rates needs Refinement cycles >= 2");
-    const double tolerance = scene.get_positive_double("Verification/Rate tolerance");
+    const double tolerance = scene.get_nonnegative_double("Verification/Rate tolerance");
 
     std::ostringstream failures;
     for (const std::string &item : expected)
       {
-        const auto equal = item.find('=');
-        const std::string norm = trim(item.substr(0, equal));
-        if (equal == std::string::npos || (norm != "L2" && norm != "H1" && norm != "Linf"))
-          scene.fail("Verification/Expected rates", "'" + item + "' is not of the form L2=2, H1=1 or Linf=2");
-        const double target = std::stod(item.substr(equal + 1));
-        const double last   = rates(norm).back();
-        if (!(std::abs(last - target) <= tolerance))
-          failures << (failures.str().empty() ? "" : "; ") << norm << " rate " << last
-                   << " is not within " << tolerance << " of " << target;
+        // "L2=2" (within the tolerance), "H1>=1" or "L2<=0.1" (bounds).
+        const auto        op_at = item.find_first_of("<>=");
+        const std::string norm  = trim(item.substr(0, op_at));
+        std::string       op    = "=";
+        std::size_t       value_at = op_at + 1;
+        if (op_at != std::string::npos && op_at + 1 < item.size() && item[op_at + 1] == '=' &&
+            item[op_at] != '=')
+          {
+            op       = item.substr(op_at, 2);
+            value_at = op_at + 2;
+          }
+        if (op_at == std::string::npos || (norm != "L2" && norm != "H1" && norm != "Linf") ||
+            (item[op_at] != '=' && op == "="))
+          scene.fail("Verification/Expected rates",
+                     "'" + item + "' is not of the form L2=2, H1>=1 or Linf<=0.1");
+        double target = 0;
+        try
+          {
+            target = std::stod(item.substr(value_at));
+          }
+        catch (const std::exception &)
+          {
+            scene.fail("Verification/Expected rates", "'" + item + "' has no number");
+          }
+        const double last = rates(norm).back();
+        const bool   holds = op == ">=" ? last >= target - tolerance :
+                             op == "<=" ? last <= target + tolerance :
+                                          std::abs(last - target) <= tolerance;
+        if (!holds)
+          failures << (failures.str().empty() ? "" : "; ") << norm << " rate " << last << " is not "
+                   << (op == "=" ? "within " : (op == ">=" ? "above " : "below ")) << (op == "=" ? std::to_string(tolerance) + " of " : "")
+                   << target << (op == "=" ? "" : " (tolerance " + std::to_string(tolerance) + ")");
       }
     return failures.str();
   }

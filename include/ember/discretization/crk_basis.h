@@ -111,6 +111,11 @@ namespace ember
     std::vector<std::vector<unsigned int>> candidates;
     /** ... its vertices in the serial mesh (graph distances). */
     std::vector<std::vector<unsigned int>> serial_vertices;
+    /**
+     * Where each particle looks from (visibility): nudged off its site into
+     * its own cells, so that a particle on a crack face sees only its side.
+     */
+    std::vector<dealii::Point<dim>> sight_origins;
     /** ... boundary faces near it (visibility). */
     std::vector<std::vector<unsigned int>> blocking_faces;
 
