@@ -65,3 +65,8 @@ add_custom_target(parameters-doc
 enable_testing()
 include(${CMAKE_SOURCE_DIR}/cmake/EmberTests.cmake)
 add_subdirectory(tests)
+
+# Benchmarks (verification/), built on demand: cmake --build build --target crk_benchmark
+add_executable(crk_benchmark EXCLUDE_FROM_ALL ${CMAKE_SOURCE_DIR}/verification/crk_performance/crk_benchmark.cc)
+target_link_libraries(crk_benchmark ember_lib)
+deal_ii_setup_target(crk_benchmark)

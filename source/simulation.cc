@@ -305,6 +305,9 @@ namespace ember
                   std::find_if(physics.begin(), physics.end(), [&](const auto &p) {
                     return p->name() == verified;
                   });
+                // The cost of the solution, not of measuring its error.
+                const double solution_seconds =
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - cycle_start).count();
                 ConvergenceStudy::Cycle c;
                 c.cycle        = cycle;
                 c.h            = domain->maximal_cell_diameter();
@@ -314,7 +317,7 @@ namespace ember
                   dealii::TimerOutput::Scope scope(timer, "verification");
                   c.errors = (*verified_physics)->compute_errors(*exact, time);
                 }
-                c.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - cycle_start).count();
+                c.wall_seconds = solution_seconds;
                 study.add(c);
               }
 

@@ -636,6 +636,23 @@ namespace ember
     return *cloud;
   }
 
+  template <int dim>
+  std::size_t
+  CRKBasis<dim>::memory_consumption() const
+  {
+    std::size_t bytes = cloud->memory_consumption();
+    for (const auto *lists : {&candidates, &serial_vertices, &blocking_faces})
+      for (const auto &l : *lists)
+        bytes += sizeof(l) + l.capacity() * sizeof(unsigned int);
+    if (graph)
+      bytes += graph->n_pairs() * sizeof(std::pair<unsigned int, double>) +
+               domain.serial_triangulation().n_vertices() * sizeof(std::vector<int>);
+    for (const auto &e : eta)
+      bytes += sizeof(e) + e.capacity() * sizeof(double);
+    bytes += sight_origins.capacity() * sizeof(dealii::Point<dim>);
+    return bytes;
+  }
+
   template class CRKBasis<2>;
   template class CRKBasis<3>;
 } // namespace ember

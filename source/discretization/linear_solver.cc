@@ -25,6 +25,11 @@ namespace ember
                       "1000",
                       dealii::Patterns::Integer(1),
                       "Iterations after which an iterative solve counts as failed.");
+    prm.declare_entry("AMG strong threshold",
+                      "0.25",
+                      dealii::Patterns::Double(0, 1),
+                      "BoomerAMG's strength threshold; wide, dense stencils (CRK, mass-dominated "
+                      "transient steps) may coarsen better with larger values such as 0.5-0.8.");
     prm.leave_subsection();
   }
 
@@ -35,6 +40,7 @@ namespace ember
     , solver_type(scene.get(section + "/Linear solver/Solver"))
     , relative_tolerance(scene.get_positive_double(section + "/Linear solver/Relative tolerance"))
     , maximum_iterations(scene.get_integer(section + "/Linear solver/Maximum iterations"))
+    , strong_threshold(scene.get_double(section + "/Linear solver/AMG strong threshold"))
     , mpi_communicator(mpi_communicator)
   {}
 
@@ -71,6 +77,7 @@ namespace ember
           {
             dealii::PETScWrappers::PreconditionBoomerAMG::AdditionalData data;
             data.symmetric_operator = symmetric;
+            data.strong_threshold   = strong_threshold;
             amg = std::make_unique<dealii::PETScWrappers::PreconditionBoomerAMG>();
             amg->initialize(matrix, data);
           }

@@ -221,6 +221,20 @@ namespace ember
     }
 
     template <int dim>
+    std::size_t
+    ParticleCloud<dim>::memory_consumption() const
+    {
+      std::size_t bytes = positions.capacity() * sizeof(dealii::Point<dim>) +
+                          (volumes.capacity() + spacings.capacity() + supports.capacity()) * sizeof(double) +
+                          boundary.capacity() / 8;
+      for (const auto &s : sources)
+        bytes += sizeof(s) + s.capacity() * sizeof(s[0]);
+      // The R-tree's leaves (an index each) and its copy of the sites.
+      bytes += positions.size() * (sizeof(unsigned int) + sizeof(dealii::Point<dim>));
+      return bytes;
+    }
+
+    template <int dim>
     const dealii::IndexSet &
     ParticleCloud<dim>::locally_owned() const
     {

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """AMG scaling of 2D Q1 heat conduction: wall time split and CG iterations across
 refinements, on 1 and 2 MPI ranks, with the parallel speed-up. Every number comes
 from the summary.json of a run made by this script, in this one invocation.

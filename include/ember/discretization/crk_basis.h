@@ -86,6 +86,10 @@ namespace ember
     const rk::ParticleCloud<dim> &
     particles() const;
 
+    /** Bytes held by the particle layer on this rank (particles, candidate lists, distances, VCI). */
+    std::size_t
+    memory_consumption() const;
+
   private:
     const Domain<dim> &                  domain;
     std::string                          distance_type;

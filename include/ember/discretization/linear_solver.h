@@ -51,6 +51,7 @@ namespace ember
     std::string  solver_type;
     double       relative_tolerance;
     unsigned int maximum_iterations;
+    double       strong_threshold;
     MPI_Comm     mpi_communicator;
 
     std::unique_ptr<dealii::PETScWrappers::PreconditionBoomerAMG> amg;

@@ -58,6 +58,10 @@ namespace ember
       bool
       on_boundary(unsigned int particle) const;
 
+      /** Bytes held, the spatial index estimated from its entries. */
+      std::size_t
+      memory_consumption() const;
+
       /** This rank's particles: a contiguous range of global ids. */
       const dealii::IndexSet &
       locally_owned() const;
