@@ -59,7 +59,7 @@ function(ember_pickup_tests label)
         -DEXPECT_FAILURE=${ARG_EXPECT_FAILURE} -DNUMDIFF=${NUMDIFF_EXECUTABLE}
         -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DBINARY_DIR=${CMAKE_BINARY_DIR}
         -P ${EMBER_TEST_RUNNER})
-    set_tests_properties(${_test} PROPERTIES LABELS "${label}" PROCESSORS ${_ranks})
+    set_tests_properties(${_test} PROPERTIES LABELS "${label}" PROCESSORS ${_ranks} TIMEOUT 600)
   endforeach()
 endfunction()
 
@@ -72,5 +72,5 @@ function(ember_add_rank_comparison_test name scene ranks tolerance label)
       -DWORK=${CMAKE_CURRENT_BINARY_DIR}/${name} -DRANKS=${ranks} -DMPIEXEC=${DEAL_II_MPIEXEC}
       -DTOLERANCE=${tolerance} -DNUMDIFF=${NUMDIFF_EXECUTABLE}
       -P ${EMBER_TEST_RUNNER})
-  set_tests_properties(${name} PROPERTIES LABELS "${label}" PROCESSORS ${ranks})
+  set_tests_properties(${name} PROPERTIES LABELS "${label}" PROCESSORS ${ranks} TIMEOUT 600)
 endfunction()

@@ -26,6 +26,8 @@ template <int dim>
 void
 check_basis(const std::string &generator, const std::string &arguments, const unsigned int degree)
 {
+  // One rank writes the scene, then all read it.
+  if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
   {
     std::ofstream prm("scene.prm");
     prm << "set Dimension = " << dim << "\nsubsection Geometry\n  set Generator = " << generator
@@ -33,6 +35,7 @@ check_basis(const std::string &generator, const std::string &arguments, const un
         << "\n  set Global refinement = 2\nend\nsubsection Discretization\n  set FE degree = "
         << degree << "\nend\n";
   }
+  MPI_Barrier(MPI_COMM_WORLD);
   dealii::ParameterHandler prm;
   declare_all_parameters(prm);
   const Scene       scene(prm, "scene.prm", {});
