@@ -2,7 +2,6 @@
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/grid/grid_tools.h>
 #include <deal.II/grid/grid_tools_cache.h>
-#include <deal.II/numerics/rtree.h>
 
 #include <ember/base/input_error.h>
 #include <ember/base/scene.h>
@@ -119,17 +118,6 @@ namespace ember
           }
       }
 
-    // The serial twin of each owned cell, found by its centre.
-    std::vector<dealii::Point<dim>>                                     centres;
-    std::vector<typename dealii::Triangulation<dim>::active_cell_iterator> serial_cells;
-    for (const auto &cell : serial.active_cell_iterators())
-      {
-        centres.push_back(cell->center());
-        serial_cells.push_back(cell);
-      }
-    const auto tree = dealii::pack_rtree_of_indices(centres);
-    namespace bgi   = boost::geometry::index;
-
     const auto &tria = domain.triangulation();
     candidates.resize(tria.n_active_cells());
     serial_vertices.resize(tria.n_active_cells());
@@ -141,9 +129,9 @@ namespace ember
       if (cell->is_locally_owned())
         {
           const unsigned int c = cell->active_cell_index();
-          for (const unsigned int i : tree | bgi::adaptors::queried(bgi::nearest(cell->center(), 1)))
-            for (const unsigned int v : cell->vertex_indices())
-              serial_vertices[c].push_back(serial_cells[i]->vertex_index(v));
+          const auto twin = domain.serial_twin(cell);
+          for (const unsigned int v : cell->vertex_indices())
+            serial_vertices[c].push_back(twin->vertex_index(v));
 
           // Curved cells may bulge past their vertices' box: grow it a little.
           auto box     = cell->bounding_box();

@@ -1,6 +1,7 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_in.h>
+#include <deal.II/numerics/rtree.h>
 
 #include <ember/base/input_error.h>
 #include <ember/base/scene.h>
@@ -184,6 +185,44 @@ namespace ember
         serial->refine_global(refinements);
       }
     return *serial;
+  }
+
+  /** The serial mesh's cells by their centres, in an R-tree. */
+  template <int dim>
+  struct Domain<dim>::SerialIndex
+  {
+    std::vector<dealii::Point<dim>>                                        centres;
+    std::vector<typename dealii::Triangulation<dim>::active_cell_iterator> cells;
+    decltype(dealii::pack_rtree_of_indices(std::declval<const std::vector<dealii::Point<dim>> &>())) tree;
+
+    explicit SerialIndex(const dealii::Triangulation<dim> &mesh)
+      : centres(collect_centres(mesh))
+      , tree(dealii::pack_rtree_of_indices(centres))
+    {
+      for (const auto &cell : mesh.active_cell_iterators())
+        cells.push_back(cell);
+    }
+
+    static std::vector<dealii::Point<dim>>
+    collect_centres(const dealii::Triangulation<dim> &mesh)
+    {
+      std::vector<dealii::Point<dim>> c;
+      for (const auto &cell : mesh.active_cell_iterators())
+        c.push_back(cell->center());
+      return c;
+    }
+  };
+
+  template <int dim>
+  typename dealii::Triangulation<dim>::active_cell_iterator
+  Domain<dim>::serial_twin(const typename dealii::Triangulation<dim>::active_cell_iterator &cell) const
+  {
+    if (!serial_index)
+      serial_index = std::make_shared<SerialIndex>(serial_triangulation());
+    namespace bgi = boost::geometry::index;
+    for (const unsigned int i : serial_index->tree | bgi::adaptors::queried(bgi::nearest(cell->center(), 1)))
+      return serial_index->cells[i];
+    throw std::logic_error("Domain: the serial mesh has no cells");
   }
 
   template <int dim>

@@ -110,26 +110,15 @@ namespace ember
       const unsigned int n_ranks = dealii::Utilities::MPI::n_mpi_processes(comm);
       const unsigned int rank    = dealii::Utilities::MPI::this_mpi_process(comm);
       std::vector<unsigned int> owner(n, n_ranks);
-      {
-        // Serial cells by centre, to find the serial twin of each owned cell.
-        std::vector<dealii::Point<dim>> centres;
-        std::vector<typename dealii::DoFHandler<dim>::active_cell_iterator> cells;
-        for (const auto &cell : dofs.active_cell_iterators())
+      for (const auto &cell : domain.triangulation().active_cell_iterators())
+        if (cell->is_locally_owned())
           {
-            centres.push_back(cell->center());
-            cells.push_back(cell);
+            const auto twin = domain.serial_twin(cell);
+            typename dealii::DoFHandler<dim>::active_cell_iterator(&mesh, twin->level(), twin->index(), &dofs)
+              ->get_dof_indices(indices);
+            for (const auto I : indices)
+              owner[I] = rank;
           }
-        const auto tree = dealii::pack_rtree_of_indices(centres);
-        namespace bgi   = boost::geometry::index;
-        for (const auto &cell : domain.triangulation().active_cell_iterators())
-          if (cell->is_locally_owned())
-            for (const unsigned int i : tree | bgi::adaptors::queried(bgi::nearest(cell->center(), 1)))
-              {
-                cells[i]->get_dof_indices(indices);
-                for (const auto I : indices)
-                  owner[I] = rank;
-              }
-      }
       MPI_Allreduce(MPI_IN_PLACE, owner.data(), n, MPI_UNSIGNED, MPI_MIN, comm);
 
       // Number by (owner, serial index): each rank owns a contiguous range.

@@ -62,6 +62,13 @@ namespace ember
     const dealii::Triangulation<dim> &
     serial_triangulation() const;
 
+    /**
+     * The cell of serial_triangulation() that is @p cell of the distributed
+     * mesh (found by its centre; the two meshes are refined alike).
+     */
+    typename dealii::Triangulation<dim>::active_cell_iterator
+    serial_twin(const typename dealii::Triangulation<dim>::active_cell_iterator &cell) const;
+
     /** The largest cell diameter (over all ranks). */
     double
     maximal_cell_diameter() const;
@@ -81,6 +88,8 @@ namespace ember
     std::string                                       mesh_file; ///< the .msh read, if any
     unsigned int                                      refinements = 0;
     mutable std::unique_ptr<dealii::Triangulation<dim>> serial;
+    struct SerialIndex;
+    mutable std::shared_ptr<SerialIndex> serial_index;
 
     void
     read_mesh_file(const Scene &scene, const std::string &work_directory);
