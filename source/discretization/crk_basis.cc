@@ -13,6 +13,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <numeric>
 #include <sstream>
 
 namespace ember
@@ -103,6 +104,22 @@ namespace ember
                                                      scene.get_integer("Discretization/CRK/Jitter seed"),
                                                      normalized_support);
     const auto &serial = domain.serial_triangulation();
+
+    // Particles on the two faces of a crack share a site. Euclidean windows
+    // cannot tell them apart: their shape functions are identical and the
+    // matrix singular (CG still finds u^h; a direct solver does not).
+    {
+      std::vector<unsigned int> order(cloud->size());
+      std::iota(order.begin(), order.end(), 0);
+      std::sort(order.begin(), order.end(), [&](const unsigned int a, const unsigned int b) {
+        return std::lexicographical_compare(&cloud->position(a)[0], &cloud->position(a)[0] + dim,
+                                            &cloud->position(b)[0], &cloud->position(b)[0] + dim);
+      });
+      for (unsigned int k = 1; k < order.size(); ++k)
+        if (cloud->position(order[k]).distance(cloud->position(order[k - 1])) <
+            1e-10 * cloud->spacing(order[k]))
+          ++n_coincident_pairs;
+    }
     if (distance_type == "graph")
       graph = std::make_unique<rk::GraphDistance<dim>>(serial, *cloud);
     if (distance_type == "visibility")
@@ -383,6 +400,10 @@ namespace ember
     s << "CRK " << (kernel->order() == 1 ? "linear" : "quadratic") << ", " << cloud->size()
       << " particles, a = " << normalized_support << " h, " << distance_type << " distance, "
       << (vci ? "VCI" : "Gauss") << " " << quadrature.size() << " points a cell";
+    if (n_coincident_pairs > 0 && distance_type == "euclidean")
+      s << " (warning: " << n_coincident_pairs
+        << " pairs of coincident particles on crack faces have identical Euclidean windows; the "
+           "matrix is singular and u^h smears across the crack: use Kernel distance = graph)";
     return s.str();
   }
 

@@ -93,6 +93,8 @@ namespace ember
   private:
     const Domain<dim> &                  domain;
     std::string                          distance_type;
+    /** Pairs of particles at the same place (the two faces of a crack). */
+    unsigned int                         n_coincident_pairs = 0;
     bool                                 vci;
     double                               normalized_support;
     std::unique_ptr<rk::ParticleCloud<dim>> cloud;

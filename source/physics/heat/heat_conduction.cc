@@ -211,6 +211,13 @@ namespace ember
       linear_iterations += last_iterations;
       ++n_solves;
       constraints.distribute(solution);
+      // A singular system (or NaN in the data) must stop the run, not reach the output.
+      if (!std::isfinite(solution.l2_norm()))
+        throw RunError("heat: the temperature is not finite after the linear solve at t = " +
+                       std::to_string(new_time) +
+                       ": the system is singular or the scene's data evaluate to NaN (with CRK on a "
+                       "cracked body, Euclidean windows of coincident particles make it singular: "
+                       "use Discretization/CRK/Kernel distance = graph)");
       ghosted = solution;
     }
     matrix_time_step = time_step;
