@@ -203,8 +203,12 @@ namespace ember
     for (const unsigned int I : cand)
       data.length_scale = std::max(data.length_scale, cloud->support(I));
     if (n == 0)
-      throw RunError("CRK: no particle reaches the cell at " + dealii::Utilities::to_string(cell->center()[0]) +
-                     ", ...: raise Discretization/CRK/Normalized support size");
+      {
+        std::ostringstream where;
+        where << "CRK: no particle reaches the cell centred at (" << cell->center()
+              << "); raise Discretization/CRK/Normalized support size (now " << normalized_support << ")";
+        throw RunError(where.str());
+      }
 
     // In-domain distances of the cell's vertices to its candidates.
     const unsigned int  n_vertices = cell->n_vertices();

@@ -95,14 +95,6 @@ namespace ember
         xdmf_entries.push_back(data_out.create_xdmf_entry(filter, h5, time, comm));
         data_out.write_xdmf_file(xdmf_entries, directory + "/fields.xdmf", comm);
       }
-    ++n_written;
-  }
-
-  template <int dim>
-  unsigned int
-  FieldOutput<dim>::n_outputs() const
-  {
-    return n_written;
   }
 
   template class FieldOutput<2>;

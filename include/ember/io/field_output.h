@@ -37,16 +37,11 @@ namespace ember
           double                                            time,
           unsigned int                                      index);
 
-    /** Number of files written so far (vtu pieces and h5 files). */
-    unsigned int
-    n_outputs() const;
-
   private:
     std::string                               directory;
     bool                                      vtu;
     bool                                      xdmf;
     std::vector<std::pair<double, std::string>> pvd_records;
     std::vector<dealii::XDMFEntry>            xdmf_entries;
-    unsigned int                              n_written = 0;
   };
 } // namespace ember
