@@ -286,6 +286,13 @@ namespace ember
                     record(steps, time);
                     if (interval > 0 && steps % interval == 0)
                       write_output(time, n_outputs++);
+                    if (std::any_of(physics.begin(), physics.end(), [](const auto &p) {
+                          return p->wants_to_stop();
+                        }))
+                      {
+                        log << "Stopped at t = " << time << ": a physics' stop criterion was met" << std::endl;
+                        break;
+                      }
                   }
                 if (interval == 0 || steps % interval != 0)
                   write_output(time, n_outputs++);

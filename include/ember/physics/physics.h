@@ -83,6 +83,13 @@ namespace ember
     advance(double /*time*/, double /*time_step*/)
     {}
 
+    /** Whether the run should end now (an ignition criterion was met). */
+    virtual bool
+    wants_to_stop() const
+    {
+      return false;
+    }
+
     /** Number of global unknowns. */
     virtual dealii::types::global_dof_index
     n_unknowns() const = 0;
