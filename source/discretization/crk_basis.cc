@@ -83,6 +83,7 @@ namespace ember
                   face_quadrature,
                   dealii::update_values | dealii::update_gradients | dealii::update_quadrature_points |
                     dealii::update_JxW_values | dealii::update_normal_vectors)
+    , other_values(mapping, q1)
     , output_dofs(domain.triangulation())
   {
     const unsigned int order   = scene.get_integer("Discretization/CRK/Basis degree");
@@ -447,15 +448,9 @@ namespace ember
                         const dealii::Quadrature<dim> &points,
                         ShapeData<dim> &                data) const
   {
-    if (!other_values || !(other_values->get_quadrature() == points))
-      other_values = std::make_unique<dealii::FEValues<dim>>(
-        mapping,
-        q1,
-        points,
-        dealii::update_values | dealii::update_gradients | dealii::update_quadrature_points |
-          dealii::update_JxW_values);
-    other_values->reinit(cell);
-    evaluate(cell, *other_values, data);
+    auto &values = other_values.get(points);
+    values.reinit(cell);
+    evaluate(cell, values, data);
     data.normals.clear();
   }
 
@@ -624,7 +619,7 @@ namespace ember
         std::ofstream record(directory + "/particles_" + dealii::Utilities::int_to_string(index, 4) + ".pvtu");
         record << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PUnstructuredGrid\" version=\"0.1\">\n"
                << "<PUnstructuredGrid GhostLevel=\"0\">\n<PPointData Scalars=\"" << name << "\">\n";
-        for (const std::string label :
+        for (const std::string &label :
              {name, name + "_coefficient", std::string("volume"), std::string("support"), std::string("id"), std::string("rank")})
           record << "<PDataArray type=\"Float64\" Name=\"" << label << "\"/>\n";
         record << "</PPointData>\n<PPoints><PDataArray type=\"Float64\" NumberOfComponents=\"3\"/></PPoints>\n";

@@ -26,6 +26,7 @@ namespace ember
                      dealii::update_values | dealii::update_gradients |
                        dealii::update_quadrature_points | dealii::update_JxW_values |
                        dealii::update_normal_vectors)
+    , other_values(mapping, fe)
   {
     dofs.distribute_dofs(fe);
     owned = dofs.locally_owned_dofs();
@@ -116,18 +117,10 @@ namespace ember
                        const dealii::Quadrature<dim> &points,
                        ShapeData<dim> &                data) const
   {
-    // Loops over all cells with one rule (error norms) must not build an
-    // FEValues a cell: keep the last one while the rule stays the same.
-    if (!other_values || !(other_values->get_quadrature() == points))
-      other_values = std::make_unique<dealii::FEValues<dim>>(
-        mapping,
-        fe,
-        points,
-        dealii::update_values | dealii::update_gradients | dealii::update_quadrature_points |
-          dealii::update_JxW_values);
+    auto &values = other_values.get(points);
     const auto c = dof_cell(cell);
-    other_values->reinit(c);
-    copy_shape_data(*other_values, c, data);
+    values.reinit(c);
+    copy_shape_data(values, c, data);
     data.normals.clear();
   }
 

@@ -7,6 +7,7 @@
 #include <deal.II/fe/mapping_q.h>
 
 #include <ember/discretization/basis.h>
+#include <ember/discretization/fe_values_cache.h>
 #include <ember/rk/domain_distance.h>
 #include <ember/rk/particle_cloud.h>
 #include <ember/rk/reproducing_kernel.h>
@@ -108,7 +109,7 @@ namespace ember
     dealii::QGauss<dim - 1> face_quadrature;
     mutable dealii::FEValues<dim>     cell_values;
     mutable dealii::FEFaceValues<dim> face_values;
-    mutable std::unique_ptr<dealii::FEValues<dim>> other_values;
+    mutable FEValuesCache<dim>        other_values;
 
     dealii::IndexSet owned;
     dealii::IndexSet relevant;

@@ -7,6 +7,7 @@
 #include <deal.II/base/quadrature_lib.h>
 
 #include <ember/discretization/basis.h>
+#include <ember/discretization/fe_values_cache.h>
 
 #include <memory>
 
@@ -74,8 +75,8 @@ namespace ember
     dealii::IndexSet           relevant;
     mutable dealii::FEValues<dim>     fe_values;
     mutable dealii::FEFaceValues<dim> fe_face_values;
-    /** FEValues for the last other quadrature asked for (error norms, probes). */
-    mutable std::unique_ptr<dealii::FEValues<dim>> other_values;
+    /** FEValues for other quadratures (error norms, probes). */
+    mutable FEValuesCache<dim>        other_values;
 
     typename dealii::DoFHandler<dim>::active_cell_iterator
     dof_cell(const cell_iterator &cell) const;
