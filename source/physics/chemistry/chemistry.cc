@@ -1,7 +1,6 @@
 #include <deal.II/sundials/arkode.h>
 
 #include <arkode/arkode_arkstep.h>
-#include <boost/math/special_functions/expint.hpp>
 
 #include <ember/base/input_error.h>
 #include <ember/base/scene.h>
@@ -135,7 +134,6 @@ namespace ember
                                          absolute_tolerance,
                                          relative_tolerance);
     ARKode ode(data, MPI_COMM_SELF);
-    ode.reinit_vector = [](dealii::Vector<double> &v) { v.reinit(2); };
     // Implicit right-hand side: c dT/dt = q(T, lambda), d lambda/dt = r(T, lambda).
     // Above ten times the ignition temperature the rates are held at their
     // value there: the run stops at ignition, and this only keeps the step
@@ -222,7 +220,7 @@ namespace ember
         // of the step and the state at its end is within 1% of the threshold
         // (a runaway can heat by thousands of kelvin in 1e-15 s).
         double                 t_low = t, t_high = t + time_step;
-        dealii::Vector<double> y_low = before;
+        dealii::Vector<double> y_low = before, y_high = state;
         for (unsigned int level = 0; level < 40; ++level)
           {
             const double           piece = (t_high - t_low) / 10;
@@ -234,12 +232,13 @@ namespace ember
                 if (y(0) >= ignition_temperature || k == 9)
                   {
                     y_low  = start;
+                    y_high = y;
                     t_high = t_low + (k + 1) * piece;
                     t_low  = t_low + k * piece;
                     break;
                   }
               }
-            if (level >= 5 && y(0) <= 1.01 * ignition_temperature)
+            if (level >= 5 && y_high(0) <= 1.01 * ignition_temperature)
               break;
             if (t_high - t_low <= 1e-15 * std::abs(t_high))
               break;
@@ -247,9 +246,8 @@ namespace ember
         ignition_time = 0.5 * (t_low + t_high);
         // The run stops here: keep the state just past the crossing, not the
         // runaway the rest of the step would have produced.
-        state = y_low;
-        integrate(state, t_low, t_high);
-        time = t_high;
+        state = y_high;
+        time  = t_high;
         context.log << "  chemistry: ignition (T > " << ignition_temperature << " K) at t = "
                     << ignition_time << " s" << std::endl;
       }
@@ -302,17 +300,11 @@ namespace ember
         results["ignition_location"] = "uniform";
       }
 
-    // Exact adiabatic ignition time of the zero-order model:
-    //   t(T) = c / (dH Z) [F(T) - F(T0)],  F(T) = T exp(a/T) - a Ei(a/T)
-    // (../shared/reference/README.md, adiabatic explosion).
+    // Against the exact adiabatic ignition time of the zero-order model.
     const double tolerance = scene.get_nonnegative_double("Chemistry/Ignition time tolerance");
     if (!model.depletes() && ignition_time >= 0)
       {
-        const double a = scene.get_double("Chemistry/Activation temperature");
-        const double Z = scene.get_double("Chemistry/Pre-exponential factor");
-        auto         F = [a](const double T) { return T * std::exp(a / T) - a * boost::math::expint(a / T); };
-        const double exact = specific_heat / (model.heat_of_reaction() * Z) *
-                             (F(ignition_temperature) - F(initial_temperature));
+        const double exact = model.adiabatic_time(specific_heat, initial_temperature, ignition_temperature);
         const double error = std::abs(ignition_time - exact) / exact;
         results["exact_ignition_time"]          = exact;
         results["ignition_time_relative_error"] = error;

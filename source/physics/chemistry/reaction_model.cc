@@ -1,7 +1,10 @@
 #include <ember/base/scene.h>
 #include <ember/physics/chemistry/reaction_model.h>
 
+#include <boost/math/special_functions/expint.hpp>
+
 #include <cmath>
+#include <stdexcept>
 #include <sstream>
 
 namespace ember
@@ -73,6 +76,16 @@ namespace ember
     dr_dlambda       = -Z * dln * arrhenius;
     dq_dT            = -dH * dr_dT;
     dq_dlambda       = -dH * dr_dlambda;
+  }
+
+  double
+  ReactionModel::adiabatic_time(const double c, const double T0, const double T) const
+  {
+    if (!zero_order)
+      throw std::logic_error("adiabatic_time() is the zero-order model's closed form");
+    const double a = activation_temperature;
+    auto F = [a](const double x) { return x * std::exp(a / x) - a * boost::math::expint(a / x); };
+    return c / (dH * Z) * (F(T) - F(T0));
   }
 
   double

@@ -42,6 +42,15 @@ namespace ember
                 double &dr_dT,
                 double &dr_dlambda) const;
 
+    /**
+     * Zero-order model only: the exact time an adiabatic point of specific
+     * heat @p c takes from @p T0 to @p T,
+     *   t = c / (dH Z) [F(T) - F(T0)],  F(T) = T exp(Ta/T) - Ta Ei(Ta/T)
+     * (../shared/reference/README.md, adiabatic explosion).
+     */
+    double
+    adiabatic_time(double c, double T0, double T) const;
+
     double
     heat_of_reaction() const;
     bool
