@@ -1,0 +1,106 @@
+#pragma once
+
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/tensor.h>
+
+#include <memory>
+#include <string>
+
+namespace ember
+{
+  class Scene;
+
+  /**
+   * What one material point returns for a deformation increment. Stresses are
+   * always three-dimensional: plane strain and axisymmetric solvers embed
+   * their deformation gradient in a 3x3 one (F_33 = 1, or F_33 = r / R for
+   * the hoop direction), so every model is written once.
+   */
+  struct MaterialResponse
+  {
+    /** First Piola-Kirchhoff stress P (Pa): the total-Lagrangian weak form uses P : grad0 w. */
+    dealii::Tensor<2, 3> first_piola_kirchhoff;
+    /** Cauchy stress sigma = P F^T / J (Pa), for output and yield checks. */
+    dealii::Tensor<2, 3> cauchy;
+    /**
+     * Plastic (and viscous) work dissipated in this increment per unit
+     * reference volume (J/m^3): the integral of tau : d_p over the step, tau
+     * the Kirchhoff stress. Zero for elastic models.
+     */
+    double dissipated_energy = 0;
+    /** Elastically stored energy per unit reference volume after the increment (J/m^3). */
+    double stored_energy = 0;
+    /**
+     * Speed of the fastest wave at this point (m/s) in the current state,
+     * sqrt((K + 4/3 G) / rho_current) or a bound of it, for the explicit
+     * solver's CFL step.
+     */
+    double wave_speed = 0;
+    /** Equivalent plastic strain after the increment (0 for elastic models). */
+    double equivalent_plastic_strain = 0;
+  };
+
+  /**
+   * A constitutive model at a material point (DESIGN.md: materials/). It
+   * owns no state: the solver keeps n_state_variables() doubles per point
+   * (in a QuadraturePointState) and hands them in.
+   *
+   * update() maps the state at the start of an increment and the deformation
+   * gradient at its end to the state and stress at its end. It must be
+   * objective (a rigid rotation of F rotates the stress and changes nothing
+   * else) and must not throw for admissible input; an inadmissible F
+   * (det F <= 0) throws RunError naming the model.
+   */
+  class MaterialModel
+  {
+  public:
+    virtual ~MaterialModel() = default;
+
+    /** The value of Mechanics/Material/Model ("neo-hookean", "j2", "drucker-prager"). */
+    virtual std::string
+    name() const = 0;
+
+    /** Reference density rho0 (kg/m^3). */
+    virtual double
+    density() const = 0;
+
+    /** Number of doubles of history each point keeps. */
+    virtual unsigned int
+    n_state_variables() const = 0;
+
+    /** The state of a virgin point (no plastic strain, identity plastic deformation). */
+    virtual void
+    initialize_state(double *state) const = 0;
+
+    /**
+     * Advance one point over an increment of length @p time_step (s) ending
+     * at deformation gradient @p F, at temperature @p temperature (K; used by
+     * thermally softening models such as Johnson-Cook). @p state holds the
+     * history at the start and is overwritten with the history at the end.
+     */
+    virtual MaterialResponse
+    update(const dealii::Tensor<2, 3> &F, double time_step, double temperature, double *state) const = 0;
+
+    /** Index of the equivalent plastic strain in the state, or -1 (elastic models). */
+    virtual int
+    plastic_strain_index() const
+    {
+      return -1;
+    }
+  };
+
+  /**
+   * Declare the Material subsection (called with @p prm inside the physics'
+   * own section, so the parameters are "Mechanics/Material/...").
+   */
+  void
+  declare_material_parameters(dealii::ParameterHandler &prm);
+
+  /**
+   * The model the scene asks for under @p section (default
+   * "Mechanics/Material"), every parameter checked (Scene::fail names the
+   * one at fault).
+   */
+  std::unique_ptr<MaterialModel>
+  create_material(const Scene &scene, const std::string &section = "Mechanics/Material");
+} // namespace ember
