@@ -10,6 +10,7 @@
 #include <ember/geometry/domain.h>
 #include <ember/io/field_output.h>
 #include <ember/io/time_series.h>
+#include <ember/physics/chemistry/transient_criticality_search.h>
 #include <ember/physics/registry.h>
 #include <ember/simulation.h>
 #include <ember/verification/convergence_study.h>
@@ -121,25 +122,26 @@ namespace ember
       return points;
     }
 
-    /** The output folder: --output-dir, else Output/Directory, else output/<scene>. */
-    std::string
-    output_directory(const Scene &scene, const RunOptions &options)
-    {
-      if (!options.output_directory.empty())
-        return options.output_directory;
-      const std::string chosen = trim(scene.get("Output/Directory"));
-      return chosen.empty() ? "output/" + scene.name() : chosen;
-    }
   } // namespace
 
+  std::string
+  output_directory(const Scene &scene, const RunOptions &options)
+  {
+    if (!options.output_directory.empty())
+      return options.output_directory;
+    const std::string chosen = trim(scene.get("Output/Directory"));
+    return chosen.empty() ? "output/" + scene.name() : chosen;
+  }
+
   template <int dim>
-  int
-  run_simulation(const Scene &scene, const RunOptions &options, MPI_Comm comm)
+  RunOutcome
+  run_scene(const Scene &scene, const RunOptions &options, MPI_Comm comm)
   {
     const auto         wall_start = std::chrono::steady_clock::now();
     const bool         root       = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
     const unsigned int n_ranks    = dealii::Utilities::MPI::n_mpi_processes(comm);
-    dealii::ConditionalOStream log(std::cout, root);
+    dealii::ConditionalOStream log(std::cout, root && !options.quiet);
+    RunOutcome                 outcome;
 
     // Everything the scene asks for is checked before anything is written.
     const auto enabled = scene.get_list("Physics/Enabled");
@@ -279,7 +281,10 @@ namespace ember
                   p->initialize(start_time);
                 write_output(time, 0);
                 record(0, time);
-                Progress progress(std::cout, root && !options.deterministic && last_cycle, start_time, end_time);
+                Progress     progress(std::cout,
+                                  root && !options.deterministic && !options.quiet && last_cycle,
+                                  start_time,
+                                  end_time);
                 unsigned int n_outputs = 1;
                 // Steps of time_step, the last one shortened to land on End time.
                 while (time < end_time - 1e-12 * std::max(1.0, std::abs(end_time)))
@@ -298,6 +303,7 @@ namespace ember
                         }))
                       {
                         log << "Stopped at t = " << time << ": a physics' stop criterion was met" << std::endl;
+                        outcome.stopped_by_physics = last_cycle;
                         break;
                       }
                   }
@@ -337,6 +343,7 @@ namespace ember
 
             if (last_cycle)
               {
+                outcome.end_time      = time;
                 results["end_time"]   = time;
                 results["time_steps"] = steps;
                 for (const auto &p : physics)
@@ -390,12 +397,29 @@ namespace ember
     for (const auto &[section, seconds] : timer.get_summary_data(dealii::TimerOutput::total_wall_time))
       log << " [" << section << "]";
     log << std::endl;
-    if (!options.deterministic)
+    if (!options.deterministic && !options.quiet)
       timer.print_summary();
     log << "Results written to " << directory << std::endl;
+    outcome.summary = summary;
+    return outcome;
+  }
+
+  template <int dim>
+  int
+  run_simulation(const Scene &scene, const RunOptions &options, MPI_Comm comm)
+  {
+    const auto enabled = scene.get_list("Physics/Enabled");
+    if (std::find(enabled.begin(), enabled.end(), "chemistry") != enabled.end() &&
+        scene.get("Chemistry/Criticality/Search") == "transient")
+      return search_transient_criticality<dim>(scene, options, comm);
+    run_scene<dim>(scene, options, comm);
     return 0;
   }
 
+  template RunOutcome
+  run_scene<2>(const Scene &, const RunOptions &, MPI_Comm);
+  template RunOutcome
+  run_scene<3>(const Scene &, const RunOptions &, MPI_Comm);
   template int
   run_simulation<2>(const Scene &, const RunOptions &, MPI_Comm);
   template int

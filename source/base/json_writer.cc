@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 namespace ember
@@ -130,6 +131,25 @@ namespace ember
       if (member.first == key)
         return true;
     return false;
+  }
+
+  const JsonValue *
+  JsonValue::find(const std::string &key) const
+  {
+    for (const auto &member : members)
+      if (member.first == key)
+        return &member.second;
+    return nullptr;
+  }
+
+  double
+  JsonValue::as_number() const
+  {
+    if (kind == Kind::number)
+      return number;
+    if (kind == Kind::integer)
+      return static_cast<double>(integer);
+    return std::numeric_limits<double>::quiet_NaN();
   }
 
   namespace

@@ -97,6 +97,7 @@ namespace ember
                const std::vector<std::pair<std::string, std::string>> &overrides)
     : prm(prm)
     , scene_file(scene_file)
+    , command_line_overrides(overrides)
   {
     {
       std::ifstream probe(scene_file);
@@ -185,6 +186,12 @@ namespace ember
     std::string base = scene_file.substr(scene_file.find_last_of('/') + 1);
     const auto  dot  = base.rfind('.');
     return dot == std::string::npos ? base : base.substr(0, dot);
+  }
+
+  const std::vector<std::pair<std::string, std::string>> &
+  Scene::overrides() const
+  {
+    return command_line_overrides;
   }
 
   dealii::ParameterHandler &

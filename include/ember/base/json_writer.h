@@ -45,6 +45,14 @@ namespace ember
     bool
     has(const std::string &key) const;
 
+    /** The member @p key of an object, or nullptr. */
+    const JsonValue *
+    find(const std::string &key) const;
+
+    /** The value of a number (double or integer); NaN for anything else (null included). */
+    double
+    as_number() const;
+
     void
     write(std::ostream &out, unsigned int indent = 0) const;
 

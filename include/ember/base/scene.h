@@ -75,9 +75,14 @@ namespace ember
     dealii::ParameterHandler &
     parameters() const;
 
+    /** The command line's --set overrides, in order (a study re-reads the scene with more). */
+    const std::vector<std::pair<std::string, std::string>> &
+    overrides() const;
+
   private:
-    dealii::ParameterHandler &         prm;
-    std::string                        scene_file;
+    dealii::ParameterHandler &                       prm;
+    std::string                                      scene_file;
+    std::vector<std::pair<std::string, std::string>> command_line_overrides;
     std::map<std::string, std::string> origin_of_path;
 
     void

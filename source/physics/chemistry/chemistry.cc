@@ -86,17 +86,17 @@ namespace ember
                       Selection("none|steady|transient"),
                       "Find the Frank-Kamenetskii critical point: steady bisects delta between "
                       "Lower and Upper on the existence of a steady solution (Newton from the last "
-                      "solution found); transient (bisection on the bath temperature) is not "
-                      "available yet and is refused.");
+                      "solution found); transient bisects the bath temperature between Lower and "
+                      "Upper (K) on whether a transient run through End time ignites.");
     prm.declare_entry("Geometry",
                       "slab",
                       Selection("slab|cylinder|sphere"),
                       "Shape of the body, for the reference delta_c (slab 0.878458, cylinder 2, "
                       "sphere 3.321992) and results.geometry.");
     prm.declare_entry("Size", "1", Double(), "r: half-width of a slab, radius of a cylinder or sphere (m).");
-    prm.declare_entry("Lower", "0", Double(), "Lower end of the delta bracket.");
-    prm.declare_entry("Upper", "0", Double(), "Upper end of the delta bracket.");
-    prm.declare_entry("Relative tolerance", "1e-4", Double(), "Bisection stops when the bracket is this narrow.");
+    prm.declare_entry("Lower", "0", Double(), "Lower end of the bracket: delta (steady search) or bath temperature in K (transient).");
+    prm.declare_entry("Upper", "0", Double(), "Upper end of the bracket: delta (steady search) or bath temperature in K (transient).");
+    prm.declare_entry("Relative tolerance", "1e-4", Double(), "Bisection stops when the bracket is this narrow, relative to its middle.");
     prm.declare_entry("Expected accuracy",
                       "0",
                       Double(),
@@ -154,11 +154,9 @@ namespace ember
       }
     else if (search == "steady")
       scene.fail("Chemistry/Criticality/Search", "a steady search needs Heat/Time integration = steady");
-    if (search == "transient")
-      scene.fail("Chemistry/Criticality/Search",
-                 "the transient search (bisection on the bath temperature) is not available yet; "
-                 "use steady, or bisect by hand with --set on the bath temperature");
-    if (search != "none")
+    // The transient search is a study over whole runs (transient_criticality_search.cc);
+    // its trials build this physics with Search = none.
+    if (search == "steady")
       {
         const double low = scene.get_positive_double("Chemistry/Criticality/Lower");
         if (!(scene.get_double("Chemistry/Criticality/Upper") > low))

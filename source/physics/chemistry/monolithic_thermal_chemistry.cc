@@ -109,6 +109,17 @@ namespace ember
     partitioning = {basis.locally_owned_dofs(), species};
 
     const auto &owned = basis.locally_owned_dofs();
+    // Fixed temperatures become rows d (g - T) of the ODE; a constraint that
+    // ties a value to others (a hanging node) would need an algebraic row.
+    for (const auto i : owned)
+      if (heat.constraint_set().is_constrained(i))
+        {
+          const auto *entries = heat.constraint_set().get_constraint_entries(i);
+          if (entries != nullptr && !entries->empty())
+            throw RunError("chemistry: the monolithic coupling supports fixed temperatures only, not "
+                           "constraints between unknowns (hanging nodes); use Chemistry/Coupling = strang");
+          fixed_rows.push_back(i);
+        }
     mass.reinit(owned, owned, heat.sparsity(), comm);
     stiffness.reinit(owned, owned, heat.sparsity(), comm);
     newton_matrix.reinit(owned, owned, heat.sparsity(), comm);
@@ -138,6 +149,12 @@ namespace ember
       return;
     dealii::TimerOutput::Scope scope(context.timer, "heat: assembly");
     heat.assemble_semidiscrete(t, mass, stiffness, load);
+    // deal.II leaves the right-hand side of a fixed row at zero (its linear
+    // solves are followed by distribute()). As a row of the ODE it must hold
+    // T_c at g, M_cc dT_c/dt = K_cc (g - T_c), so its load is K_cc g.
+    for (const auto i : fixed_rows)
+      load(i) = stiffness.el(i, i) * heat.constraint_set().get_inhomogeneity(i);
+    load.compress(dealii::VectorOperation::insert);
     load_time = t;
     mass_solver_ready = false;
   }
@@ -216,7 +233,7 @@ namespace ember
         if (dealii::Utilities::MPI::max(peak, context.domain.communicator()) >= stop_temperature)
           throw IgnitionReached();
       }
-    // f_T = b - K T + R: fixed rows give d (g - T) = 0.
+    // f_T = b - K T + R; a fixed row reads K_cc (g - T_c) (update_load).
     dealii::PETScWrappers::MPI::Vector reaction(load);
     integrate_point_values(heat_release, reaction);
     stiffness.vmult(f.block(0), y.block(0));
@@ -318,6 +335,11 @@ namespace ember
             heat.constraint_set().distribute_local_to_global(local, c.dof_indices, newton_matrix);
           }
         newton_matrix.compress(dealii::VectorOperation::add);
+        // Distribution gave fixed rows a diagonal of the reaction part too;
+        // their exact Jacobian is that of d (g - T) alone.
+        for (const auto i : fixed_rows)
+          newton_matrix.set(i, i, mass.el(i, i) + gamma * stiffness.el(i, i));
+        newton_matrix.compress(dealii::VectorOperation::insert);
         assembled_version = jacobian_version;
         assembled_gamma   = gamma;
       }

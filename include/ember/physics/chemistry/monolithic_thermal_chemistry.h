@@ -93,6 +93,8 @@ namespace ember
       unsigned int                                 first_point;
     };
     std::vector<CellShape> cells;
+    /** Locally owned unknowns held at a fixed temperature. */
+    std::vector<dealii::types::global_dof_index> fixed_rows;
 
     std::vector<dealii::IndexSet>            partitioning;
     dealii::PETScWrappers::MPI::SparseMatrix mass, stiffness, newton_matrix;

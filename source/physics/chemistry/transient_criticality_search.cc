@@ -1,0 +1,256 @@
+#include <ember/base/input_error.h>
+#include <ember/base/json_writer.h>
+#include <ember/base/scene.h>
+#include <ember/physics/chemistry/frank_kamenetskii.h>
+#include <ember/physics/chemistry/reaction_model.h>
+#include <ember/physics/chemistry/transient_criticality_search.h>
+#include <ember/simulation.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+namespace ember
+{
+  namespace
+  {
+    /** What one trial at one bath temperature showed. */
+    struct Trial
+    {
+      double bath_temperature = 0;
+      bool   ignited          = false;
+      /** When it ignited, or the End time it settled through. */
+      double time = 0;
+      /** Hottest temperature at the end of the run. */
+      double peak_temperature = 0;
+    };
+
+    /** Every check the search needs, before the first trial runs. */
+    void
+    check_search_parameters(const Scene &scene, const ReactionModel &model)
+    {
+      const auto enabled = scene.get_list("Physics/Enabled");
+      if (std::find(enabled.begin(), enabled.end(), "heat") == enabled.end() ||
+          scene.get("Heat/Time integration") == "steady")
+        scene.fail("Chemistry/Criticality/Search",
+                   "a transient search needs transient heat (enable heat with a time integration "
+                   "other than steady)");
+      if (!model.is_zero_order())
+        scene.fail("Chemistry/Model", "a criticality search needs zero-order kinetics (Frank-Kamenetskii)");
+      if (!(scene.get_nonnegative_double("Chemistry/Ignition temperature") > 0) &&
+          !(scene.get_nonnegative_double("Chemistry/Ignition heating rate") > 0))
+        scene.fail("Chemistry/Ignition temperature",
+                   "a transient search tells runaway from no runaway by the ignition criterion: "
+                   "set an ignition temperature or heating rate");
+      const double low = scene.get_positive_double("Chemistry/Criticality/Lower");
+      if (!(scene.get_double("Chemistry/Criticality/Upper") > low))
+        scene.fail("Chemistry/Criticality/Upper", "must be above Chemistry/Criticality/Lower");
+      scene.get_positive_double("Chemistry/Criticality/Size");
+      scene.get_positive_double("Chemistry/Criticality/Relative tolerance");
+      scene.get_nonnegative_double("Chemistry/Criticality/Expected accuracy");
+    }
+
+    std::string
+    format(const char *pattern, const double a, const double b = 0, const double c = 0, const double d = 0)
+    {
+      char line[256];
+      std::snprintf(line, sizeof(line), pattern, a, b, c, d);
+      return line;
+    }
+  } // namespace
+
+  template <int dim>
+  int
+  search_transient_criticality(const Scene &scene, const RunOptions &options, MPI_Comm comm)
+  {
+    const auto wall_start = std::chrono::steady_clock::now();
+    const bool root       = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
+    std::ostream &log     = std::cout;
+
+    const ReactionModel model(scene);
+    check_search_parameters(scene, model);
+    const bool uses_exponential_approximation =
+      scene.get_double("Chemistry/Frank-Kamenetskii reference temperature") > 0;
+    const std::string geometry  = scene.get("Chemistry/Criticality/Geometry");
+    const double      size      = scene.get_double("Chemistry/Criticality/Size");
+    const double      tolerance = scene.get_double("Chemistry/Criticality/Relative tolerance");
+    const double      expected  = scene.get_double("Chemistry/Criticality/Expected accuracy");
+    const double      end_time  = scene.get_double("Time/End time");
+    const auto &      step      = model.first_step();
+    const double      rho       = scene.get_positive_double("Heat/Density");
+    const double      k         = scene.get_positive_double("Heat/Conductivity");
+    auto              delta_at  = [&](const double T) {
+      return frank_kamenetskii::delta(rho, step.heat_of_reaction, step.Z, step.activation_temperature, k, size, T);
+    };
+
+    const std::string directory = output_directory(scene, options);
+    if (root)
+      {
+        std::filesystem::create_directories(directory);
+        std::filesystem::remove(directory + "/summary.json");
+      }
+    MPI_Barrier(comm);
+
+    JsonValue summary            = JsonValue::object();
+    summary["ember_version"]     = EMBER_VERSION;
+    summary["scene"]             = scene.file();
+    summary["dimension"]         = dim;
+    summary["physics"]           = scene.get_list("Physics/Enabled");
+    summary["method"]            = scene.get("Discretization/Method");
+    summary["mpi_ranks"]         = dealii::Utilities::MPI::n_mpi_processes(comm);
+    summary["output_directory"]  = directory;
+    JsonValue          results   = JsonValue::object();
+    std::vector<Trial> trials;
+
+    if (root)
+      log << "Ember " << EMBER_VERSION << ": scene " << scene.file() << ", " << dim << "d\n"
+          << "Transient criticality search (" << geometry << ", r = " << size
+          << " m): bisection on the bath temperature, each trial a run through End time = " << end_time
+          << " s" << (uses_exponential_approximation ? ", Frank-Kamenetskii exponential approximation" : "")
+          << std::endl;
+
+    // One trial: the scene, re-read with the bath temperature T everywhere it
+    // enters, run quietly into its own folder.
+    auto run_trial = [&](const double T) {
+      auto overrides = scene.overrides();
+      const std::string value = format("%.12g", T);
+      for (const char *path : {"Heat/Initial temperature", "Heat/Fixed temperature", "Heat/Ambient temperature"})
+        overrides.emplace_back(path, value);
+      if (uses_exponential_approximation)
+        overrides.emplace_back("Chemistry/Frank-Kamenetskii reference temperature", value);
+      overrides.emplace_back("Chemistry/Criticality/Search", "none");
+      overrides.emplace_back("Output/Formats", "none");
+
+      dealii::ParameterHandler prm;
+      declare_all_parameters(prm);
+      const Scene trial_scene(prm, scene.file(), overrides);
+      RunOptions  trial_options;
+      trial_options.output_directory = directory + "/trials/" + std::to_string(trials.size() + 1);
+      trial_options.deterministic    = true;
+      trial_options.quiet            = true;
+
+      Trial trial;
+      trial.bath_temperature = T;
+      RunOutcome outcome;
+      try
+        {
+          outcome = run_scene<dim>(trial_scene, trial_options, comm);
+        }
+      catch (const RunError &e)
+        {
+          throw RunError("transient criticality search, trial at a bath temperature of " + value +
+                         " K: " + e.what());
+        }
+      trial.ignited = outcome.stopped_by_physics;
+      const JsonValue *trial_results = outcome.summary.find("results");
+      if (trial.ignited)
+        trial.time = trial_results->find("ignition_time")->as_number();
+      else
+        trial.time = outcome.end_time;
+      const JsonValue *peak  = trial_results->find("T_max");
+      trial.peak_temperature = peak != nullptr ? peak->as_number() : 0;
+      trials.push_back(trial);
+
+      if (root)
+        {
+          log << format("  trial %2.0f: T_bath = %.6f K, delta = %.6f: ", trials.size(), T, delta_at(T));
+          if (trial.ignited)
+            log << format("ignition at t = %.6g s", trial.time) << std::endl;
+          else
+            log << format("no ignition through t = %.6g s (T_max %.6f K)", trial.time, trial.peak_temperature)
+                << std::endl;
+        }
+      return trial.ignited;
+    };
+
+    try
+      {
+        double low  = scene.get_double("Chemistry/Criticality/Lower");
+        double high = scene.get_double("Chemistry/Criticality/Upper");
+        if (run_trial(low))
+          scene.fail("Chemistry/Criticality/Lower",
+                     "the body ignites at this bath temperature: the bracket must start below criticality");
+        if (!run_trial(high))
+          scene.fail("Chemistry/Criticality/Upper",
+                     "the body does not ignite through End time at this bath temperature: raise it, or "
+                     "the End time");
+        while ((high - low) > tolerance * 0.5 * (low + high))
+          {
+            const double middle = 0.5 * (low + high);
+            (run_trial(middle) ? high : low) = middle;
+          }
+
+        const double T_c       = 0.5 * (low + high);
+        const double delta_c   = delta_at(T_c);
+        const double reference = frank_kamenetskii::critical_delta(geometry);
+        const double T_c_formula = frank_kamenetskii::critical_temperature(
+          rho, step.heat_of_reaction, step.Z, step.activation_temperature, k, size, reference);
+        const double delta_error = std::abs(delta_c - reference) / reference;
+        const double T_c_error   = std::abs(T_c - T_c_formula) / T_c_formula;
+        double       longest_ignition = 0;
+        std::vector<double> temperatures, ignition_times;
+        for (const Trial &t : trials)
+          {
+            temperatures.push_back(t.bath_temperature);
+            ignition_times.push_back(t.ignited ? t.time : -1.0);
+            if (t.ignited)
+              longest_ignition = std::max(longest_ignition, t.time);
+          }
+
+        results["geometry"]                             = geometry;
+        results["critical_temperature"]                 = T_c;
+        results["critical_temperature_bracket"]         = std::vector<double>{low, high};
+        results["critical_temperature_reference"]       = T_c_formula;
+        results["critical_temperature_relative_error"]  = T_c_error;
+        results["delta_c"]                              = delta_c;
+        results["delta_c_reference"]                    = reference;
+        results["delta_c_relative_error"]               = delta_error;
+        results["trials"]                               = static_cast<unsigned int>(trials.size());
+        results["trial_bath_temperatures"]              = temperatures;
+        results["trial_ignition_times"]                 = ignition_times;
+        results["longest_ignition_time"]                = longest_ignition;
+
+        if (root)
+          {
+            log << format("  chemistry: critical bath temperature %.6f K (bracket %.6f to %.6f K)", T_c, low, high)
+                << format(", the formula's %.6f K (relative difference %.1e)", T_c_formula, T_c_error) << std::endl;
+            log << "  chemistry: " << geometry
+                << format(", delta_c %.6f against %.6f (relative error %.1e)", delta_c, reference, delta_error)
+                << std::endl;
+            log << format("  chemistry: the slowest runaway took %.6g s of the %.6g s window", longest_ignition,
+                          end_time)
+                << std::endl;
+          }
+        if (expected > 0 && !(delta_error <= expected))
+          throw RunError("chemistry: delta_c " + std::to_string(delta_c) + " is not within " +
+                         std::to_string(expected) + " of the reference " + std::to_string(reference) +
+                         " (Chemistry/Criticality/Expected accuracy)");
+        summary["status"] = "completed";
+      }
+    catch (const std::exception &e)
+      {
+        summary["status"]    = "failed";
+        summary["message"]   = e.what();
+        summary["results"]   = results;
+        summary["wall_time"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+        if (root)
+          write_json_file(directory + "/summary.json", summary);
+        throw;
+      }
+    summary["results"]   = results;
+    summary["wall_time"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    if (root)
+      {
+        write_json_file(directory + "/summary.json", summary);
+        log << "Results written to " << directory << std::endl;
+      }
+    return 0;
+  }
+
+  template int
+  search_transient_criticality<2>(const Scene &, const RunOptions &, MPI_Comm);
+  template int
+  search_transient_criticality<3>(const Scene &, const RunOptions &, MPI_Comm);
+} // namespace ember
