@@ -348,26 +348,35 @@ namespace ember
     // The ignition measure: temperature, or the chemical heating rate.
     const bool         by_rate = ignition_heating_rate > 0 && ignition_temperature == 0;
     const unsigned int s       = reactors->stride();
-    std::vector<double> rates(s);
-    double             best = -std::numeric_limits<double>::max();
-    unsigned int       best_point = 0;
+    std::vector<double> rates(s), value(state.n_points());
+    double              best = -std::numeric_limits<double>::max();
     for (unsigned int p = 0; p < state.n_points(); ++p)
       {
-        const double *y     = state.point(p);
-        const double  value = by_rate ? model.rates(y[0], y + 1, rates.data()) / specific_heat : y[0];
-        if (value > best)
-          {
-            best       = value;
-            best_point = p;
-          }
+        const double *y = state.point(p);
+        value[p]        = by_rate ? model.rates(y[0], y + 1, rates.data()) / specific_heat : y[0];
+        best            = std::max(best, value[p]);
       }
     const MPI_Comm comm   = context.domain.communicator();
     const double   global = dealii::Utilities::MPI::max(best, comm);
-    // The lowest rank holding the peak names its place.
-    const unsigned int rank  = dealii::Utilities::MPI::this_mpi_process(comm);
-    const unsigned int owner = dealii::Utilities::MPI::min(best == global && state.n_points() > 0 ? rank : 1u << 30, comm);
+    // Symmetric bodies peak at several points whose values differ by round-off
+    // only. Of those within 1e-9 of the peak, the place named is the smallest
+    // in lexicographic order, so it does not depend on round-off or ranks.
+    std::vector<unsigned int> candidates;
+    for (unsigned int p = 0; p < state.n_points(); ++p)
+      if (value[p] >= global - 1e-9 * std::abs(global))
+        candidates.push_back(p);
     for (unsigned int d = 0; d < dim; ++d)
-      where[d] = dealii::Utilities::MPI::sum(rank == owner ? positions[best_point][d] : 0.0, comm);
+      {
+        double smallest = std::numeric_limits<double>::max();
+        for (const unsigned int p : candidates)
+          smallest = std::min(smallest, positions[p][d]);
+        where[d] = dealii::Utilities::MPI::min(smallest, comm);
+        std::vector<unsigned int> kept;
+        for (const unsigned int p : candidates)
+          if (positions[p][d] == where[d])
+            kept.push_back(p);
+        candidates.swap(kept);
+      }
     return global;
   }
 

@@ -462,7 +462,14 @@ namespace ember
       return 0;
     };
     ode->output_step  = [](const double, const VectorType &, const unsigned int) {};
-    ode->custom_setup = [](void *memory) { ARKStepSetMaxHnilWarns(memory, -1); };
+    // Steps no longer than the scene's: the wrapper lets ARKODE run past a
+    // call's target (and interpolate) towards End time, and the next call's
+    // stop time must not lie behind where it got to.
+    ode->custom_setup = [dt](void *memory) {
+      ARKStepSetMaxHnilWarns(memory, -1);
+      ARKStepSetMaxStep(memory, dt);
+      ArkodeStallGuard::configure(memory);
+    };
   }
 
   template <int dim>
@@ -540,6 +547,10 @@ namespace ember
             for (unsigned int k = 0; k < 10 && !crossed; ++k)
               {
                 VectorType trial = y;
+                // Each piece from a fresh start at its own beginning: a
+                // continuing integrator may step past the piece's end, and a
+                // crossing found there would be booked one piece early.
+                restart = true;
                 try
                   {
                     integrate(trial, a, a + piece);

@@ -53,6 +53,12 @@ namespace ember
   {}
 
   void
+  ArkodeStallGuard::configure(void *arkode_memory)
+  {
+    ARKStepSetMaxNumSteps(arkode_memory, max_steps + 1);
+  }
+
+  void
   ArkodeStallGuard::start(void *arkode_memory)
   {
     failures_without_progress = 0;
@@ -77,8 +83,8 @@ namespace ember
         steps_at_last_failure     = steps;
       }
     std::ostringstream message;
-    if (steps - steps_at_start > 20000)
-      message << "chemistry: " << who << " took 20000 steps within one time step and reached only t = " << t
+    if (steps - steps_at_start > max_steps)
+      message << "chemistry: " << who << " took " << max_steps << " steps within one time step and reached only t = " << t
               << " s; the solution changes too fast for the tolerances (a runaway without an ignition "
               << "criterion to stop at?): " << remedy;
     else if (failures_without_progress > 50)
@@ -315,7 +321,10 @@ namespace ember
     ode.output_step = [](const double, const dealii::Vector<double> &, const unsigned int) {};
     // A runaway burns in ~1e-15 s: steps reach the round-off of t itself.
     // ARKODE copes; its per-step warnings about it would only flood stderr.
-    ode.custom_setup = [](void *memory) { ARKStepSetMaxHnilWarns(memory, -1); };
+    ode.custom_setup = [](void *memory) {
+      ARKStepSetMaxHnilWarns(memory, -1);
+      ArkodeStallGuard::configure(memory);
+    };
 
     const dealii::Vector<double> start = state;
     try

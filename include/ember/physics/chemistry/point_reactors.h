@@ -34,6 +34,17 @@ namespace ember
   public:
     ArkodeStallGuard(std::string who, std::string remedy);
 
+    /**
+     * Internal steps allowed within one time step of the scene; integrators
+     * also give it to ARKStepSetMaxNumSteps, whose default (500) would
+     * otherwise end a call short of its target without a word.
+     */
+    static constexpr long max_steps = 20000;
+
+    /** Set ARKODE's own step limit to max_steps (for custom_setup). */
+    static void
+    configure(void *arkode_memory);
+
     /** Count steps from now (@p arkode_memory may be null: not yet created). */
     void
     start(void *arkode_memory);
