@@ -1,0 +1,120 @@
+#include <deal.II/base/symmetric_tensor.h>
+
+#include <ember/materials/elastic_constants.h>
+#include <ember/materials/hencky_plasticity.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace ember
+{
+  namespace hencky
+  {
+    namespace
+    {
+      // Voigt-like order of the stored components: xx, yy, zz, yz, xz, xy.
+      constexpr unsigned int component_row[6]    = {0, 1, 2, 1, 0, 0};
+      constexpr unsigned int component_column[6] = {0, 1, 2, 2, 2, 1};
+
+      dealii::SymmetricTensor<2, 3>
+      unpack(const double *components)
+      {
+        dealii::SymmetricTensor<2, 3> t;
+        for (unsigned int c = 0; c < 6; ++c)
+          t[component_row[c]][component_column[c]] = components[c];
+        return t;
+      }
+
+      void
+      pack(const dealii::SymmetricTensor<2, 3> &t, double *components)
+      {
+        for (unsigned int c = 0; c < 6; ++c)
+          components[c] = t[component_row[c]][component_column[c]];
+      }
+    } // namespace
+
+    void
+    initialize_inverse_plastic_metric(double *inverse_plastic_metric)
+    {
+      pack(dealii::unit_symmetric_tensor<3>(), inverse_plastic_metric);
+    }
+
+    ElasticTrial
+    elastic_trial(const dealii::Tensor<2, 3> &F, const double *inverse_plastic_metric, const std::string &model_name)
+    {
+      ElasticTrial trial;
+      trial.F = F;
+      trial.J = admissible_jacobian(F, model_name);
+
+      const dealii::Tensor<2, 3> b_trial = F * dealii::Tensor<2, 3>(unpack(inverse_plastic_metric)) * dealii::transpose(F);
+      // Jacobi rotations: slower than the closed-form solvers but accurate to
+      // round-off for close or equal eigenvalues, which uniaxial and
+      // hydrostatic states always have.
+      const auto eigen = dealii::eigenvectors(dealii::symmetrize(b_trial), dealii::SymmetricTensorEigenvectorMethod::jacobi);
+      for (unsigned int i = 0; i < 3; ++i)
+        {
+          if (!(eigen[i].first > 0))
+            throw RunError("material model " + model_name + ": elastic left Cauchy-Green tensor is not positive definite");
+          trial.log_strain[i] = 0.5 * std::log(eigen[i].first);
+          trial.direction[i]  = eigen[i].second;
+        }
+      return trial;
+    }
+
+    std::array<double, 3>
+    principal_kirchhoff_stress(const std::array<double, 3> &eps, const double K, const double G)
+    {
+      const double volumetric = eps[0] + eps[1] + eps[2];
+      std::array<double, 3> tau;
+      for (unsigned int i = 0; i < 3; ++i)
+        tau[i] = K * volumetric + 2 * G * (eps[i] - volumetric / 3);
+      return tau;
+    }
+
+    MaterialResponse
+    finish_increment(const ElasticTrial &         trial,
+                     const std::array<double, 3> &eps,
+                     const double                 K,
+                     const double                 G,
+                     const double                 rho0,
+                     double *                     inverse_plastic_metric)
+    {
+      const std::array<double, 3> tau_principal = principal_kirchhoff_stress(eps, K, G);
+
+      dealii::Tensor<2, 3> tau, b_e;
+      for (unsigned int i = 0; i < 3; ++i)
+        {
+          const dealii::Tensor<2, 3> projector = dealii::outer_product(trial.direction[i], trial.direction[i]);
+          tau += tau_principal[i] * projector;
+          b_e += std::exp(2 * eps[i]) * projector;
+        }
+
+      const dealii::Tensor<2, 3> F_inv = dealii::invert(trial.F);
+      pack(dealii::symmetrize(F_inv * b_e * dealii::transpose(F_inv)), inverse_plastic_metric);
+
+      MaterialResponse response;
+      response.first_piola_kirchhoff = tau * dealii::transpose(F_inv);
+      response.cauchy                = tau / trial.J;
+
+      const double volumetric = eps[0] + eps[1] + eps[2];
+      double       deviatoric_squared = 0, dissipation = 0, largest_stress = 0;
+      for (unsigned int i = 0; i < 3; ++i)
+        {
+          deviatoric_squared += (eps[i] - volumetric / 3) * (eps[i] - volumetric / 3);
+          dissipation += tau_principal[i] * (trial.log_strain[i] - eps[i]);
+          largest_stress = std::max(largest_stress, std::abs(tau_principal[i]));
+        }
+      response.stored_energy     = G * deviatoric_squared + K / 2 * volumetric * volumetric;
+      response.dissipated_energy = dissipation;
+
+      // The Hencky law has the Kirchhoff longitudinal modulus K + 4/3 G in its
+      // principal directions; pushed forward (divided by J) and with the
+      // initial-stress terms bounded by the largest principal |tau|, this
+      // bounds rho c^2 of the elastic (stiffest) response: plastic flow only
+      // softens. At F = I it is sqrt((K + 4/3 G) / rho0).
+      const double rho       = rho0 / trial.J;
+      response.wave_speed    = std::sqrt((K + 4. / 3. * G + largest_stress) / trial.J / rho);
+      return response;
+    }
+  } // namespace hencky
+} // namespace ember

@@ -1,0 +1,147 @@
+// The Material subsection: declaration of every model's parameters, and the
+// factory that reads and checks them and builds the model the scene names.
+
+#include <ember/base/scene.h>
+#include <ember/materials/drucker_prager.h>
+#include <ember/materials/j2_plasticity.h>
+#include <ember/materials/material_model.h>
+#include <ember/materials/neo_hookean.h>
+
+#include <cmath>
+
+namespace ember
+{
+  void
+  declare_material_parameters(dealii::ParameterHandler &prm)
+  {
+    using namespace dealii::Patterns;
+    prm.enter_subsection("Material");
+    prm.declare_entry("Model",
+                      "neo-hookean",
+                      Selection("neo-hookean|j2|drucker-prager"),
+                      "neo-hookean: compressible hyperelastic solid; j2: von Mises plasticity at finite "
+                      "strain (Hencky elasticity, isotropic hardening of the J2 subsection); "
+                      "drucker-prager: pressure-dependent plasticity of the Drucker-Prager subsection.");
+    prm.declare_entry("Density", "1860", Double(), "Reference (undeformed) density rho0 (kg/m^3); must be positive.");
+    prm.declare_entry("Young's modulus", "1.0e10", Double(), "Young's modulus E of the small-strain limit (Pa); must be positive.");
+    prm.declare_entry("Poisson ratio", "0.3", Double(), "Poisson's ratio nu (dimensionless); -1 < nu < 0.5.");
+
+    prm.enter_subsection("J2");
+    prm.declare_entry("Hardening",
+                      "linear",
+                      Selection("linear|johnson-cook"),
+                      "linear: sigma_y = sigma_y0 + H eps_p; johnson-cook: sigma_y = (A + B eps_p^n) (1 + C "
+                      "ln(max(epsdot_p/epsdot_0, 1))) (1 - T*^m) with the constants of the Johnson-Cook "
+                      "subsection.");
+    prm.declare_entry("Yield stress", "1.0e8", Double(), "Linear hardening: initial yield stress sigma_y0 (Pa); must be positive.");
+    prm.declare_entry("Hardening modulus", "0", Double(), "Linear hardening: slope H of yield stress against equivalent plastic strain (Pa); >= 0.");
+    prm.enter_subsection("Johnson-Cook");
+    // Defaults: 4340 steel of Johnson & Cook (1983), table 1.
+    prm.declare_entry("A", "7.92e8", Double(), "Yield stress at zero plastic strain, reference rate and temperature (Pa); must be positive.");
+    prm.declare_entry("B", "5.10e8", Double(), "Strain-hardening coefficient (Pa); >= 0.");
+    prm.declare_entry("n", "0.26", Double(), "Strain-hardening exponent (dimensionless); must be positive.");
+    prm.declare_entry("C", "0.014", Double(), "Strain-rate coefficient (dimensionless); >= 0.");
+    prm.declare_entry("m", "1.03", Double(), "Thermal-softening exponent (dimensionless); must be positive.");
+    prm.declare_entry("Reference strain rate", "1", Double(), "epsdot_0, below which the rate has no effect (1/s); must be positive.");
+    prm.declare_entry("Reference temperature", "293", Double(), "T_ref at and below which there is no thermal softening (K); must be positive.");
+    prm.declare_entry("Melting temperature", "1793", Double(), "T_melt at and above which the yield stress is zero (K); must exceed the reference temperature.");
+    prm.leave_subsection();
+    prm.leave_subsection();
+
+    prm.enter_subsection("Drucker-Prager");
+    prm.declare_entry("Cohesion", "1.0e7", Double(), "Initial cohesion c0 (Pa); must be positive.");
+    prm.declare_entry("Cohesion hardening modulus", "0", Double(), "Slope H of cohesion against the hardening variable, c = c0 + H eps_p (Pa); >= 0.");
+    prm.declare_entry("Friction angle", "30", Double(), "Internal friction angle phi (degrees); 0 <= phi < 90.");
+    prm.declare_entry("Dilatancy angle",
+                      "30",
+                      Double(),
+                      "Dilatancy angle psi of the flow potential (degrees); psi = phi is associative flow, "
+                      "0 <= psi <= phi.");
+    prm.declare_entry("Cone fit",
+                      "outer",
+                      Selection("outer|inner|plane strain"),
+                      "How the cone matches Mohr-Coulomb: outer (compressive meridian), inner (tensile "
+                      "meridian) or plane strain (same collapse load in plane strain).");
+    prm.declare_entry("Viscosity",
+                      "0",
+                      Double(),
+                      "Perzyna viscosity eta (Pa s): overstress = eta * plastic multiplier rate; 0 is "
+                      "rate-independent plasticity; >= 0.");
+    prm.leave_subsection();
+    prm.leave_subsection();
+  }
+
+  namespace
+  {
+    ElasticConstants
+    read_elastic_constants(const Scene &scene, const std::string &section)
+    {
+      ElasticConstants constants;
+      constants.youngs_modulus = scene.get_positive_double(section + "/Young's modulus");
+      constants.poisson_ratio  = scene.get_double(section + "/Poisson ratio");
+      if (!(constants.poisson_ratio > -1 && constants.poisson_ratio < 0.5))
+        scene.fail(section + "/Poisson ratio", "must lie strictly between -1 and 0.5");
+      return constants;
+    }
+
+    IsotropicHardening
+    read_hardening(const Scene &scene, const std::string &j2)
+    {
+      if (scene.get(j2 + "/Hardening") == "linear")
+        return IsotropicHardening::linear(scene.get_positive_double(j2 + "/Yield stress"),
+                                          scene.get_nonnegative_double(j2 + "/Hardening modulus"));
+
+      const std::string                        jc = j2 + "/Johnson-Cook";
+      IsotropicHardening::JohnsonCookConstants constants;
+      constants.A                     = scene.get_positive_double(jc + "/A");
+      constants.B                     = scene.get_nonnegative_double(jc + "/B");
+      constants.n                     = scene.get_positive_double(jc + "/n");
+      constants.C                     = scene.get_nonnegative_double(jc + "/C");
+      constants.m                     = scene.get_positive_double(jc + "/m");
+      constants.reference_strain_rate = scene.get_positive_double(jc + "/Reference strain rate");
+      constants.reference_temperature = scene.get_positive_double(jc + "/Reference temperature");
+      constants.melting_temperature   = scene.get_double(jc + "/Melting temperature");
+      if (!(constants.melting_temperature > constants.reference_temperature))
+        scene.fail(jc + "/Melting temperature", "must exceed the reference temperature");
+      return IsotropicHardening::johnson_cook(constants);
+    }
+
+    std::unique_ptr<MaterialModel>
+    read_drucker_prager(const Scene &scene, const std::string &dp, const double density, const ElasticConstants &elastic)
+    {
+      const double friction = scene.get_nonnegative_double(dp + "/Friction angle");
+      if (!(friction < 90))
+        scene.fail(dp + "/Friction angle", "must be below 90 degrees");
+      const double dilatancy = scene.get_nonnegative_double(dp + "/Dilatancy angle");
+      if (!(dilatancy <= friction))
+        scene.fail(dp + "/Dilatancy angle", "must not exceed the friction angle (0 <= psi <= phi)");
+
+      const std::string              fit_name = scene.get(dp + "/Cone fit");
+      const DruckerPrager::ConeFit   fit      = fit_name == "outer" ? DruckerPrager::ConeFit::outer :
+                                                fit_name == "inner" ? DruckerPrager::ConeFit::inner :
+                                                                      DruckerPrager::ConeFit::plane_strain;
+      const double                   degree   = M_PI / 180;
+      const DruckerPrager::Cone      cone     = DruckerPrager::cone_from_angles(fit, friction * degree, dilatancy * degree);
+      return std::make_unique<DruckerPrager>(density,
+                                             elastic,
+                                             cone,
+                                             scene.get_positive_double(dp + "/Cohesion"),
+                                             scene.get_nonnegative_double(dp + "/Cohesion hardening modulus"),
+                                             scene.get_nonnegative_double(dp + "/Viscosity"));
+    }
+  } // namespace
+
+  std::unique_ptr<MaterialModel>
+  create_material(const Scene &scene, const std::string &section)
+  {
+    const std::string      model   = scene.get(section + "/Model");
+    const double           density = scene.get_positive_double(section + "/Density");
+    const ElasticConstants elastic = read_elastic_constants(scene, section);
+
+    if (model == "neo-hookean")
+      return std::make_unique<NeoHookean>(density, elastic);
+    if (model == "j2")
+      return std::make_unique<J2Plasticity>(density, elastic, read_hardening(scene, section + "/J2"));
+    return read_drucker_prager(scene, section + "/Drucker-Prager", density, elastic);
+  }
+} // namespace ember

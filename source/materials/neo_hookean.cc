@@ -1,0 +1,72 @@
+#include <deal.II/base/symmetric_tensor.h>
+
+#include <ember/materials/neo_hookean.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace ember
+{
+  NeoHookean::NeoHookean(const double reference_density, const ElasticConstants &elastic_constants)
+    : rho0(reference_density)
+    , mu(elastic_constants.shear_modulus())
+    , lambda(elastic_constants.lame_lambda())
+  {}
+
+  std::string
+  NeoHookean::name() const
+  {
+    return "neo-hookean";
+  }
+
+  double
+  NeoHookean::density() const
+  {
+    return rho0;
+  }
+
+  unsigned int
+  NeoHookean::n_state_variables() const
+  {
+    return 0;
+  }
+
+  void
+  NeoHookean::initialize_state(double *) const
+  {}
+
+  double
+  NeoHookean::stored_energy(const dealii::Tensor<2, 3> &F) const
+  {
+    const double J     = admissible_jacobian(F, name());
+    const double log_J = std::log(J);
+    return mu / 2 * (dealii::scalar_product(F, F) - 3) - mu * log_J + lambda / 2 * log_J * log_J;
+  }
+
+  MaterialResponse
+  NeoHookean::update(const dealii::Tensor<2, 3> &F, const double, const double, double *) const
+  {
+    const double               J       = admissible_jacobian(F, name());
+    const double               log_J   = std::log(J);
+    const dealii::Tensor<2, 3> F_inv_T = dealii::transpose(dealii::invert(F));
+
+    MaterialResponse response;
+    response.first_piola_kirchhoff = mu * (F - F_inv_T) + lambda * log_J * F_inv_T;
+    response.cauchy                = response.first_piola_kirchhoff * dealii::transpose(F) / J;
+    response.stored_energy         = stored_energy(F);
+
+    // Wave speed from the acoustic tensor of the current state. The spatial
+    // tangent of this energy is c = lambda/J I x I + 2 mu_J/J I_sym with
+    // mu_J = mu - lambda ln J, whose acoustic tensor has the eigenvalues
+    // (lambda + 2 mu_J)/J (longitudinal) and mu_J/J (transverse); the initial
+    // stress adds sigma_nn <= sigma_max. Their sum bounds rho c^2 for every
+    // direction and reduces to K + 4/3 G at F = I.
+    const double mu_J  = mu - lambda * log_J;
+    const double modulus = std::max((lambda + 2 * mu_J) / J, mu_J / J);
+    const auto   principal_stresses = dealii::eigenvalues(dealii::symmetrize(response.cauchy));
+    const double sigma_max = *std::max_element(principal_stresses.begin(), principal_stresses.end());
+    const double rho       = rho0 / J;
+    response.wave_speed    = std::sqrt(std::max(modulus + std::max(sigma_max, 0.0), 0.0) / rho);
+    return response;
+  }
+} // namespace ember
