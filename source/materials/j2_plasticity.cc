@@ -78,7 +78,7 @@ namespace ember
         double       next  = dg + residual / slope;
         // Newton where it stays in the bracket, bisection where it would not
         // (near dg = 0 the Johnson-Cook slopes are unbounded).
-        if (!(next > lower && next < upper))
+        if (!(next > lower && next <= upper))
           next = 0.5 * (lower + upper);
         dg = next;
       }
