@@ -46,10 +46,13 @@ namespace ember
       }
 
     const double strain_part = jc.A + jc.B * std::pow(eps_p, jc.n);
-    // d(eps^n)/d eps is infinite at eps = 0 for n < 1; the return map's
-    // Newton iteration is bracketed, so a large finite slope is enough there.
-    const double strain_slope =
-      eps_p > 0 ? jc.B * jc.n * std::pow(eps_p, jc.n - 1) : (jc.n >= 1 ? (jc.n == 1 ? jc.B : 0.0) : 1e30);
+    double strain_slope;
+    if (eps_p > 0)
+      strain_slope = jc.B * jc.n * std::pow(eps_p, jc.n - 1);
+    else if (jc.n < 1)
+      strain_slope = 1e30; // unbounded for n < 1; the bracketed Newton iteration only needs a large number
+    else
+      strain_slope = jc.n == 1 ? jc.B : 0.0;
 
     const double rate_ratio = eps_p_rate / jc.reference_strain_rate;
     const double rate_part  = rate_ratio > 1 ? 1 + jc.C * std::log(rate_ratio) : 1.0;
