@@ -107,11 +107,13 @@ namespace ember
       response.stored_energy     = G * deviatoric_squared + K / 2 * volumetric * volumetric;
       response.dissipated_energy = dissipation;
 
-      // The Hencky law has the Kirchhoff longitudinal modulus K + 4/3 G in its
-      // principal directions; pushed forward (divided by J) and with the
-      // initial-stress terms bounded by the largest principal |tau|, this
-      // bounds rho c^2 of the elastic (stiffest) response: plastic flow only
-      // softens. At F = I it is sqrt((K + 4/3 G) / rho0).
+      // A longitudinal wave along principal direction a of the Hencky law has
+      // rho c^2 = (K + 4/3 G - tau_a) / J (tangent plus initial stress).
+      // Replacing -tau_a by the largest principal |tau| covers every principal
+      // direction; the acoustic-tensor check of tests/materials/material_models
+      // finds it above the fastest wave in other directions too. The elastic
+      // response is the stiffest: plastic flow only softens. At F = I this is
+      // sqrt((K + 4/3 G) / rho0).
       const double rho       = rho0 / trial.J;
       response.wave_speed    = std::sqrt((K + 4. / 3. * G + largest_stress) / trial.J / rho);
       return response;

@@ -58,7 +58,7 @@ namespace
           equivalent           = a_max + delta;
         }
       const double q = 2 * G * (eps - 1.5 * axial_plastic); // tau_11 - tau_22
-      return {K * eps + 2. / 3. * q, K * eps - 1. / 3. * q, equivalent};
+      return {{K * eps + 2. / 3. * q, K * eps - 1. / 3. * q, equivalent}};
     }
   };
 
