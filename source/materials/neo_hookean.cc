@@ -61,12 +61,15 @@ namespace ember
     // (lambda + 2 mu_J)/J (longitudinal) and mu_J/J (transverse); the initial
     // stress adds sigma_nn <= sigma_max. Their sum bounds rho c^2 for every
     // direction and reduces to K + 4/3 G at F = I.
-    const double mu_J  = mu - lambda * log_J;
-    const double modulus = std::max((lambda + 2 * mu_J) / J, mu_J / J);
+    // Under extreme tension (ln J > (lambda + 2 mu) / (2 lambda)) both
+    // eigenvalues turn negative; mu / J keeps the speed, and so the explicit
+    // solver's stable step, finite there.
+    const double mu_J               = mu - lambda * log_J;
+    const double modulus            = std::max({(lambda + 2 * mu_J) / J, mu_J / J, mu / J});
     const auto   principal_stresses = dealii::eigenvalues(dealii::symmetrize(response.cauchy));
-    const double sigma_max = *std::max_element(principal_stresses.begin(), principal_stresses.end());
-    const double rho       = rho0 / J;
-    response.wave_speed    = std::sqrt(std::max(modulus + std::max(sigma_max, 0.0), 0.0) / rho);
+    const double sigma_max          = *std::max_element(principal_stresses.begin(), principal_stresses.end());
+    const double rho                = rho0 / J;
+    response.wave_speed             = std::sqrt((modulus + std::max(sigma_max, 0.0)) / rho);
     return response;
   }
 } // namespace ember

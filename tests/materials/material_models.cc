@@ -186,6 +186,8 @@ namespace
           std::printf("J = %.4f: wave speed bound / acoustic-tensor speed = %.3f\n", J, c / exact);
           check(c >= exact * (1 - 1e-6), "  the bound holds");
         }
+      const double stretched = model.update(diagonal(30, 1, 1), 0, 293, no_state.data()).wave_speed;
+      check(std::isfinite(stretched) && stretched > 0, "extreme tension (J = 30): wave speed finite and positive");
     }
   }
 
