@@ -43,6 +43,7 @@ namespace
     Tensor<2, 3> plastic_strain; ///< eps_trial - eps_e, spatial
     double       eps_p      = 0;
     double       dissipated = 0;
+    double       trial_size = 0; ///< |eps_trial|: the plastic strain is a difference of strains this size
   };
 
   /**
@@ -65,6 +66,7 @@ namespace
     const Tensor<2, 3> elastic_strain = p / (3 * K) * identity() + s / (2 * G);
     step.plastic_strain         = R1 * diagonal(e[0], e[1], e[2]) * dealii::transpose(R1) - elastic_strain;
     step.eps_p                  = state[model.plastic_strain_index()];
+    step.trial_size             = std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
     step.dissipated             = response.dissipated_energy;
     return step;
   }
@@ -135,29 +137,31 @@ namespace
     const double phi     = model.yield_function(step.tau, step.eps_p);
     if (step.eps_p == 0)
       {
-        // Elastic: inside the surface, and no plastic strain beyond the
-        // round-off of the spectral decomposition (1e-16 of log strains ~ 1e-2).
+        // Elastic: inside the surface, and no plastic strain beyond round-off.
         worst_yield = std::max(worst_yield, std::max(phi, 0.0) / c0);
-        worst_flow  = std::max(worst_flow, plastic / 1e-4);
+        worst_flow  = std::max(worst_flow, plastic / step.trial_size);
         return "elastic";
       }
     worst_yield = std::max(worst_yield, std::abs(phi) / c0);
-    worst_dissipation =
-      std::max(worst_dissipation, std::abs(step.dissipated - dealii::scalar_product(step.tau, step.plastic_strain)) / std::abs(step.dissipated));
+    // Errors are measured against the size of the numbers they come from:
+    // a small plastic strain is the difference of two strains of trial size.
+    worst_dissipation = std::max(worst_dissipation,
+                                 std::abs(step.dissipated - dealii::scalar_product(step.tau, step.plastic_strain)) /
+                                   (step.tau.norm() * step.trial_size));
     if (step.dissipated < 0)
       worst_dissipation = 1;
     if (q < 1e-12 * std::abs(p))
       {
         // Apex: eps_p = alpha x plastic volume strain.
         const double eta_bar = cone.eta_bar > 0 ? cone.eta_bar : cone.eta;
-        worst_flow = std::max(worst_flow, std::abs(step.eps_p - cone.xi / eta_bar * dealii::trace(step.plastic_strain)) / step.eps_p);
+        worst_flow = std::max(worst_flow, std::abs(step.eps_p - cone.xi / eta_bar * dealii::trace(step.plastic_strain)) / (cone.xi / eta_bar * step.trial_size));
         return "apex";
       }
     // Cone: Delta eps_p = dg (s / (2 sqrt(J2)) + eta_bar / 3 I), dg = eps_p / xi.
     const double       dg        = step.eps_p / cone.xi;
     const Tensor<2, 3> s         = step.tau - p * identity();
     const Tensor<2, 3> direction = s / (2 * q) + cone.eta_bar / 3 * identity();
-    worst_flow = std::max(worst_flow, (step.plastic_strain - dg * direction).norm() / plastic);
+    worst_flow = std::max(worst_flow, (step.plastic_strain - dg * direction).norm() / step.trial_size);
     return "cone";
   }
 
@@ -192,8 +196,10 @@ namespace
         std::printf("%s: %d elastic, %d cone, %d apex\n", v.name, branches["elastic"], branches["cone"], branches["apex"]);
         check(branches["elastic"] > 20 && branches["cone"] > 20 && branches["apex"] > 20, "  every branch is exercised");
         check_error(worst_yield, 1e-10, "  |Phi| / c0 after return (Phi <= 0 if elastic)");
-        check_error(worst_flow, 1e-10, "  flow rule (cone), eps_p = alpha eps_v^p (apex), relative; elastic plastic strain per 1e-4,");
-        check_error(worst_dissipation, 1e-10, "  dissipation against tau : Delta eps_p, relative, and >= 0,");
+        // 1e-11: near the apex the deviator s = tau - p I the test extracts is
+        // small beside p, and its direction only good to ~1e-13.
+        check_error(worst_flow, 1e-11, "  flow rule (cone), eps_p = alpha eps_v^p (apex), no plastic strain (elastic), per |eps_trial|,");
+        check_error(worst_dissipation, 1e-11, "  dissipation against tau : Delta eps_p per |tau| |eps_trial|, and >= 0,");
       }
   }
 
@@ -286,7 +292,9 @@ namespace
         worst_stress = std::max(worst_stress, (rotated[n].cauchy - Q * records[n].cauchy * dealii::transpose(Q)).norm() / std::max(records[n].cauchy.norm(), c0));
         worst_state  = std::max(worst_state, std::abs(rotated[n].equivalent_plastic_strain - records[n].equivalent_plastic_strain));
       }
-    check_error(worst_stress, 1e-12, "objectivity: |sigma(QF) - Q sigma(F) Q^T| / |sigma|");
+    // Elastic log strains of 1e-3 come from eigenvalues of b_e near 1 and so
+    // carry ~1e-13 relative round-off, which 200 increments accumulate.
+    check_error(worst_stress, 1e-11, "objectivity: |sigma(QF) - Q sigma(F) Q^T| / |sigma|");
     check_error(worst_state, 1e-13, "objectivity: eps_p unchanged");
   }
 } // namespace

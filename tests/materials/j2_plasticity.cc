@@ -216,7 +216,9 @@ namespace
                                 std::abs(rotated[n].equivalent_plastic_strain - records[n].equivalent_plastic_strain),
                                 std::abs(rotated[n].dissipated_energy - records[n].dissipated_energy) / sy0});
       }
-    check_error(worst_stress, 1e-12, "objectivity: |sigma(QF) - Q sigma(F) Q^T| / |sigma|");
+    // Elastic log strains of 1e-2 come from eigenvalues of b_e near 1 and so
+    // carry ~1e-14 relative round-off, which 200 increments accumulate.
+    check_error(worst_stress, 1e-11, "objectivity: |sigma(QF) - Q sigma(F) Q^T| / |sigma|");
     check_error(worst_state, 1e-12, "objectivity: eps_p and dissipation unchanged");
 
     // Convergence with the increment: the return is backward Euler, first order on this path.

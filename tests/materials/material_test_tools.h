@@ -5,6 +5,7 @@
 #include <deal.II/base/tensor.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <string>
 
@@ -29,7 +30,9 @@ namespace material_tests
     char text[256];
     std::snprintf(text, sizeof(text), "%s error < %.0e", what.c_str(), bound);
     check(error < bound, text);
-    if (!(error < bound))
+    // Round-off sized errors vary between compilers, so the expected output
+    // holds the verdict only; MATERIAL_TESTS_VERBOSE=1 prints every error.
+    if (!(error < bound) || std::getenv("MATERIAL_TESTS_VERBOSE"))
       std::printf("  (measured %.3e)\n", error);
   }
 
