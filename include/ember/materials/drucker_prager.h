@@ -29,10 +29,11 @@ namespace ember
    *          alpha = xi / eta_bar (for eta_bar = 0, psi = 0, the flow rule gives
    *          no volume change and so no apex solution; the apex is then
    *          reached as if the flow were associative, eta_bar -> eta).
-   * eta_v >= 0 is the Perzyna viscosity (Pa s) of the overstress form
-   * Phi = eta_v d gamma / dt (de Souza Neto et al. ch. 11 in its linear
-   * version); eta_v = 0 is rate-independent plasticity, and a viscous step of
-   * zero length is elastic.
+   * eta_v >= 0 is the viscosity (Pa s) of Perzyna's overstress model with a
+   * linear overstress function, d gamma / dt = <Phi> / eta_v (Perzyna 1966;
+   * de Souza Neto et al. 2008, ch. 11), integrated by backward Euler:
+   * Phi_{n+1} = eta_v Delta gamma / dt. eta_v = 0 is rate-independent
+   * plasticity, and a viscous step of zero length is elastic.
    *
    * State (7 doubles): C_p^-1 (xx, yy, zz, yz, xz, xy), then eps_p.
    */
