@@ -79,6 +79,11 @@ namespace ember
     prm.declare_entry("Relative tolerance", "1e-8", Double(), "ARKODE's relative tolerance.");
     prm.declare_entry("Absolute tolerance", "1e-10", Double(), "ARKODE's absolute tolerance.");
     prm.declare_entry("Maximum order", "5", Integer(2, 5), "Highest order of ARKODE's implicit methods.");
+    prm.declare_entry("Points per batch",
+                      "64",
+                      Integer(0),
+                      "Material points ARKODE integrates together with one adaptive step (0: all of "
+                      "them). A batch steps as finely as its hottest point needs.");
     prm.leave_subsection();
     prm.enter_subsection("Criticality");
     prm.declare_entry("Search",
@@ -121,6 +126,7 @@ namespace ember
     settings.relative_tolerance = scene.get_positive_double("Chemistry/ARKODE/Relative tolerance");
     settings.absolute_tolerance = scene.get_positive_double("Chemistry/ARKODE/Absolute tolerance");
     settings.maximum_order      = scene.get_integer("Chemistry/ARKODE/Maximum order");
+    settings.points_per_batch   = scene.get_integer("Chemistry/ARKODE/Points per batch");
     const auto enabled = scene.get_list("Physics/Enabled");
     with_heat          = std::find(enabled.begin(), enabled.end(), "heat") != enabled.end();
     // The run stops at ignition. A uniform point pins the crossing by

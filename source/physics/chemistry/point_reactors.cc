@@ -209,15 +209,29 @@ namespace ember
     if (state.size() == 0 || !(t1 > t0))
       return;
     const dealii::Vector<double> start = state;
+    const unsigned int s = stride();
+    const unsigned int n = state.size() / s;
+    const unsigned int batch = settings.points_per_batch == 0 ? n : settings.points_per_batch;
     if (settings.method == "backward euler")
       integrate_backward_euler(state, t0, t1, c);
-    else
+    else if (n <= batch)
       integrate_arkode(state, t0, t1, c);
+    else
+      {
+        dealii::Vector<double> part;
+        for (unsigned int first = 0; first < n; first += batch)
+          {
+            const unsigned int count = std::min(batch, n - first);
+            part.reinit(count * s);
+            std::copy(state.begin() + first * s, state.begin() + (first + count) * s, part.begin());
+            integrate_arkode(part, t0, t1, c);
+            std::copy(part.begin(), part.end(), state.begin() + first * s);
+          }
+      }
 
     // Physical bounds: mass fractions in [0, 1] (ARKODE may undershoot zero
     // by its tolerance), and, unless a step absorbs heat, an adiabatic point
     // never cools.
-    const unsigned int s = stride();
     for (unsigned int p = 0; p < state.size() / s; ++p)
       {
         for (unsigned int i = 1; i < s; ++i)
@@ -343,7 +357,7 @@ namespace ember
             hottest = p;
         std::ostringstream message;
         message << "chemistry: ARKODE could not advance from t = " << t0 << " s to " << t1
-                << " s (hottest point " << hottest << " started the step at T = " << start[hottest * s]
+                << " s (the hottest point of its batch started the step at T = " << start[hottest * s]
                 << " K, explosive fraction " << start[hottest * s + 1] << "): " << deal_ii_message(e)
                 << "; loosen Chemistry/ARKODE tolerances or shorten Time/Time step";
         throw RunError(message.str());

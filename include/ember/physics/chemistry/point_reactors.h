@@ -87,6 +87,12 @@ namespace ember
       /** Backward Euler: steps per call of integrate(). */
       unsigned int fixed_steps = 1;
       /**
+       * ARKODE: points integrated together, with one adaptive step (0: all).
+       * A batch steps as finely as its hottest point needs, so batches keep
+       * a runaway from dragging every quiet point of the body along.
+       */
+      unsigned int points_per_batch = 64;
+      /**
        * Above this temperature the rates are held at their value there; a
        * run that stops at ignition uses it to keep the step that crosses
        * the threshold from chasing a runaway to absurd temperatures.
