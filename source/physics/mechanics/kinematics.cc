@@ -1,0 +1,100 @@
+#include <ember/base/input_error.h>
+#include <ember/physics/mechanics/kinematics.h>
+
+#include <cmath>
+
+namespace ember
+{
+  MechanicsGeometry
+  parse_mechanics_geometry(const std::string &name)
+  {
+    if (name == "plane strain")
+      return MechanicsGeometry::plane_strain;
+    if (name == "axisymmetric")
+      return MechanicsGeometry::axisymmetric;
+    if (name == "3d")
+      return MechanicsGeometry::three_dimensional;
+    throw InputError("unknown mechanics geometry '" + name + "'");
+  }
+
+  template <int dim>
+  dealii::Tensor<2, 3>
+  embedded_deformation_gradient(const MechanicsGeometry       geometry,
+                                const dealii::Tensor<2, dim> &grad_u,
+                                const double                  u_r,
+                                const double                  R)
+  {
+    dealii::Tensor<2, 3> F;
+    for (unsigned int i = 0; i < 3; ++i)
+      F[i][i] = 1;
+    for (unsigned int i = 0; i < dim; ++i)
+      for (unsigned int j = 0; j < dim; ++j)
+        F[i][j] += grad_u[i][j];
+    if (geometry == MechanicsGeometry::axisymmetric)
+      F[2][2] = 1 + u_r / R;
+    return F;
+  }
+
+  std::vector<dealii::Tensor<2, 3>>
+  MeanDilatation::modified_gradients(const std::vector<dealii::Tensor<2, 3>> &F,
+                                     const std::vector<double> &              weights,
+                                     const unsigned int                       m)
+  {
+    double volume = 0, deformed_volume = 0;
+    for (unsigned int q = 0; q < F.size(); ++q)
+      {
+        volume += weights[q];
+        deformed_volume += weights[q] * dealii::determinant(F[q]);
+      }
+    const double                      J_bar = deformed_volume / volume;
+    std::vector<dealii::Tensor<2, 3>> F_bar(F.size());
+    for (unsigned int q = 0; q < F.size(); ++q)
+      {
+        const double a = std::pow(J_bar / dealii::determinant(F[q]), 1.0 / m);
+        F_bar[q]       = F[q];
+        for (unsigned int i = 0; i < m; ++i)
+          for (unsigned int j = 0; j < m; ++j)
+            F_bar[q][i][j] *= a;
+      }
+    return F_bar;
+  }
+
+  void
+  MeanDilatation::effective_stresses(const std::vector<dealii::Tensor<2, 3>> &F,
+                                     const std::vector<dealii::Tensor<2, 3>> &F_bar,
+                                     const std::vector<double> &              weights,
+                                     const unsigned int                       m,
+                                     std::vector<dealii::Tensor<2, 3>> &      P)
+  {
+    // The in-plane contraction A : B over the first m directions.
+    auto contract = [m](const dealii::Tensor<2, 3> &A, const dealii::Tensor<2, 3> &B) {
+      double c = 0;
+      for (unsigned int i = 0; i < m; ++i)
+        for (unsigned int j = 0; j < m; ++j)
+          c += A[i][j] * B[i][j];
+      return c;
+    };
+    const unsigned int  n = F.size();
+    std::vector<double> s(n), J(n);
+    double              S = 0, weighted_J = 0;
+    for (unsigned int q = 0; q < n; ++q)
+      {
+        J[q] = dealii::determinant(F[q]);
+        s[q] = contract(P[q], F_bar[q]);
+        S += weights[q] * s[q];
+        weighted_J += weights[q] * J[q];
+      }
+    for (unsigned int q = 0; q < n; ++q)
+      {
+        // Jbar = det Fbar (the scaling leaves det Fbar = a^m J = Jbar).
+        const double               a       = std::pow(dealii::determinant(F_bar[q]) / J[q], 1.0 / m);
+        const dealii::Tensor<2, 3> F_inv_T = dealii::transpose(dealii::invert(F[q]));
+        P[q] = a * P[q] + (S * J[q] / weighted_J - s[q]) / m * F_inv_T;
+      }
+  }
+
+  template dealii::Tensor<2, 3>
+  embedded_deformation_gradient<2>(MechanicsGeometry, const dealii::Tensor<2, 2> &, double, double);
+  template dealii::Tensor<2, 3>
+  embedded_deformation_gradient<3>(MechanicsGeometry, const dealii::Tensor<2, 3> &, double, double);
+} // namespace ember
