@@ -128,7 +128,10 @@ namespace ember
                             " of the traction t(X, t) per unit reference area on the traction "
                             "boundaries (Pa).");
       }
-    prm.declare_entry("Velocity boundaries", "", Anything(), "Boundaries (names, ids or all) with prescribed velocity.");
+    prm.declare_entry("Velocity boundaries",
+                      "",
+                      Anything(),
+                      "Boundaries (names, ids or all) with prescribed velocity.");
     prm.declare_entry("Prescribed velocity components",
                       "x, y, z",
                       Anything(),
@@ -148,6 +151,12 @@ namespace ember
                       "0, 1, 0",
                       Anything(),
                       "Normal of the rigid wall, pointing to the side where the body is.");
+    prm.declare_entry("Minimum step fraction",
+                      "1e-3",
+                      Double(),
+                      "Stop the run when the stable sub-step falls below this fraction of the "
+                      "initial one (elements crushed so far that the run would not end); in [0, 1), "
+                      "0: never.");
     prm.declare_entry("Energy error limit",
                       "0",
                       Double(),
@@ -178,6 +187,9 @@ namespace ember
     temperature         = scene.get_positive_double("Mechanics/Temperature");
     use_mean_dilatation = scene.get_bool("Mechanics/Mean dilatation");
     energy_error_limit  = scene.get_nonnegative_double("Mechanics/Energy error limit");
+    minimum_step_fraction = scene.get_nonnegative_double("Mechanics/Minimum step fraction");
+    if (minimum_step_fraction >= 1)
+      scene.fail("Mechanics/Minimum step fraction", "must be below 1");
     const std::string verified = scene.get("Mechanics/Verified component");
     verified_component = verified == "x" ? 0 : (verified == "y" ? 1 : 2);
     if (verified_component >= dim)
@@ -297,7 +309,17 @@ namespace ember
         displacement[c].reinit(basis->locally_owned_dofs(), basis->locally_relevant_dofs(), comm);
         owned_work_vector[c].reinit(basis->locally_owned_dofs(), comm);
         velocity_output[c].reinit(basis->locally_owned_dofs(), basis->locally_relevant_dofs(), comm);
+        internal_force[c].reinit(basis->locally_owned_dofs(), comm);
+        boundary_force[c].reinit(basis->locally_owned_dofs(), comm);
       }
+    relevant_indices.clear();
+    for (const auto i : basis->locally_relevant_dofs())
+      relevant_indices.push_back(i);
+    for (unsigned int c = 0; c < dim; ++c)
+      relevant_u[c].assign(relevant_indices.size(), 0.0);
+    cell_shapes.clear();
+    cell_relevant.clear();
+    face_shapes.clear();
 
     const unsigned int n_q = basis->cell_quadrature().size();
     point_state.reinit(context.domain.triangulation(), n_q, material->n_state_variables() + n_point_extras);
@@ -337,6 +359,39 @@ namespace ember
                 << ", material " << material->name()
                 << (use_mean_dilatation ? ", mean dilatation" : "")
                 << (strong_boundaries ? ", strong" : ", penalty") << " boundary conditions" << std::endl;
+  }
+
+  template <int dim>
+  const ShapeData<dim> &
+  Mechanics<dim>::cell_shape(const cell_iterator &cell) const
+  {
+    if (cell_shapes.size() != context.domain.triangulation().n_active_cells())
+      cell_shapes.resize(context.domain.triangulation().n_active_cells());
+    auto &shape = cell_shapes[cell->active_cell_index()];
+    if (!shape)
+      {
+        shape = std::make_unique<ShapeData<dim>>();
+        basis->reinit(cell, *shape);
+        cell_relevant.resize(cell_shapes.size());
+        auto &positions = cell_relevant[cell->active_cell_index()];
+        for (const auto i : shape->dof_indices)
+          positions.push_back(basis->locally_relevant_dofs().index_within_set(i));
+      }
+    return *shape;
+  }
+
+  template <int dim>
+  const ShapeData<dim> &
+  Mechanics<dim>::face_shape(const cell_iterator &cell, const unsigned int face) const
+  {
+    const unsigned int key = cell->active_cell_index() * dealii::GeometryInfo<dim>::faces_per_cell + face;
+    auto               it  = face_shapes.find(key);
+    if (it == face_shapes.end())
+      {
+        it = face_shapes.emplace(key, ShapeData<dim>()).first;
+        basis->reinit_face(cell, face, it->second);
+      }
+    return it->second;
   }
 
   template <int dim>
@@ -492,6 +547,7 @@ namespace ember
         owned_work_vector[c].set(owned_indices, u[c]);
         owned_work_vector[c].compress(dealii::VectorOperation::insert);
         displacement[c] = owned_work_vector[c];
+        displacement[c].extract_subvector_to(relevant_indices, relevant_u[c]);
       }
   }
 
@@ -539,8 +595,10 @@ namespace ember
                 face_displacement[slot][q][c] = initial_displacement[c]->value(face_data.points[q]);
           }
 
-    energy = EnergyAccount();
+    energy              = EnergyAccount();
+    initial_stable_step = 0;
     compute_forces(start_time, 0.0);
+    initial_stable_step = stable_step;
     energy.kinetic       = kinetic_energy();
     energy.initial_total = energy.kinetic + energy.stored;
     smallest_step        = stable_step;
@@ -569,22 +627,23 @@ namespace ember
     const unsigned int         m       = geometry == MechanicsGeometry::plane_strain ? 2 : 3;
     const bool                 axisymmetric = geometry == MechanicsGeometry::axisymmetric;
 
-    std::array<dealii::PETScWrappers::MPI::Vector, dim> internal, boundary;
+    auto &internal = internal_force;
+    auto &boundary = boundary_force;
     for (unsigned int c = 0; c < dim; ++c)
       {
-        internal[c].reinit(basis->locally_owned_dofs(), comm);
-        boundary[c].reinit(basis->locally_owned_dofs(), comm);
+        internal[c] = 0;
+        boundary[c] = 0;
       }
     for (unsigned int c = 0; c < dim; ++c)
       traction[c]->set_time(t);
 
-    ShapeData<dim>                       data, face_data;
     std::array<std::vector<double>, dim> u_local, f_local, b_local;
     std::vector<dealii::Tensor<2, 3>>    F, F_material, P;
     std::vector<double>                  W;
     double       stored = 0, dissipated = 0, plastic = 0, step = std::numeric_limits<double>::max();
     double       penetration = 0;
     std::string  failure;
+    dealii::Point<dim> step_place;
     const double penalty_stiffness_per_length = penalty_factor * reference_modulus;
 
     for (const auto &cell : context.domain.triangulation().active_cell_iterators())
@@ -592,14 +651,15 @@ namespace ember
         continue;
       else
         {
-          basis->reinit(cell, data);
-          const unsigned int n  = data.n_dofs();
-          const unsigned int nq = data.n_points();
+          const ShapeData<dim> &data = cell_shape(cell);
+          const unsigned int    n    = data.n_dofs();
+          const unsigned int    nq   = data.n_points();
           for (unsigned int c = 0; c < dim; ++c)
             {
               u_local[c].resize(n);
+              const auto &positions = cell_relevant[cell->active_cell_index()];
               for (unsigned int i = 0; i < n; ++i)
-                u_local[c][i] = displacement[c](data.dof_indices[i]);
+                u_local[c][i] = relevant_u[c][positions[i]];
               f_local[c].assign(n, 0.0);
               b_local[c].assign(n, 0.0);
             }
@@ -668,7 +728,12 @@ namespace ember
                     C[i][j] += F[q][k][i] * F[q][k][j];
               const auto   lambda = dealii::eigenvalues(C);
               const double stretch = std::sqrt(std::max(*std::min_element(lambda.begin(), lambda.end()), 0.0));
-              step = std::min(step, h_cell * stretch / response.wave_speed);
+              const double step_here = h_cell * stretch / response.wave_speed;
+              if (step_here < step)
+                {
+                  step       = step_here;
+                  step_place = data.points[q];
+                }
             }
           if (!failure.empty())
             continue;
@@ -703,7 +768,7 @@ namespace ember
               const bool penalized = !strong_boundaries && (velocity_ids.count(id) + symmetry_ids.count(id) > 0);
               if (!tracted && !contact && !penalized)
                 continue;
-              basis->reinit_face(cell, face, face_data);
+              const ShapeData<dim> &    face_data = face_shape(cell, face);
               std::vector<unsigned int> local(face_data.n_dofs());
               for (unsigned int a = 0; a < face_data.n_dofs(); ++a)
                 local[a] = std::find(data.dof_indices.begin(), data.dof_indices.end(), face_data.dof_indices[a]) -
@@ -788,7 +853,7 @@ namespace ember
       if (!message.empty())
         {
           std::ostringstream s;
-          s << "mechanics: " << message << " at t = " << t << " s; the last good output is at t = "
+          s << "mechanics: " << message << " at t = " << t << " s; the last good output (fields or time series) is at t = "
             << last_output_time << " s";
           throw RunError(s.str());
         }
@@ -812,8 +877,24 @@ namespace ember
     // to the bulk's (2 c / h)^2 (Gershgorin), so the step shrinks by
     // sqrt(1 + beta / 2).
     const bool penalties = !contact_ids.empty() || (!strong_boundaries && !(velocity_ids.empty() && symmetry_ids.empty()));
-    stable_step = cfl_safety * dealii::Utilities::MPI::min(step, comm) /
-                  (penalties ? std::sqrt(1 + penalty_factor / 2) : 1.0);
+    const double smallest = dealii::Utilities::MPI::min(step, comm);
+    stable_step = cfl_safety * smallest / (penalties ? std::sqrt(1 + penalty_factor / 2) : 1.0);
+    if (minimum_step_fraction > 0 && initial_stable_step > 0 && stable_step < minimum_step_fraction * initial_stable_step)
+      {
+        // Name the place on the rank that has it.
+        const auto places = dealii::Utilities::MPI::all_gather(
+          comm, step == smallest ? point_to_string(step_place) : std::string());
+        std::string place;
+        for (const auto &p : places)
+          if (!p.empty() && place.empty())
+            place = p;
+        std::ostringstream s;
+        s << "mechanics: the stable sub-step " << stable_step << " s fell below Mechanics/Minimum step fraction = "
+          << minimum_step_fraction << " of the initial " << initial_stable_step
+          << " s (the material near the reference point " << place << " is crushed) at t = " << t
+          << " s; the last good output (fields or time series) is at t = " << last_output_time << " s";
+        throw RunError(s.str());
+      }
   }
 
   template <int dim>
@@ -856,7 +937,6 @@ namespace ember
       {
         for (unsigned int c = 0; c < dim; ++c)
           prescribed_velocity[c]->set_time(time_now + 0.5 * dt);
-        ShapeData<dim>     face_data;
         const unsigned int n_faces = dealii::GeometryInfo<dim>::faces_per_cell;
         for (const auto &cell : context.domain.triangulation().active_cell_iterators())
           if (cell->is_locally_owned())
@@ -865,7 +945,7 @@ namespace ember
                 const int slot = face_slot[cell->active_cell_index() * n_faces + face];
                 if (slot < 0)
                   continue;
-                basis->reinit_face(cell, face, face_data);
+                const ShapeData<dim> &face_data = face_shape(cell, face);
                 for (unsigned int q = 0; q < face_data.n_points(); ++q)
                   for (unsigned int c = 0; c < dim; ++c)
                     face_displacement[slot][q][c] += dt * prescribed_velocity[c]->value(face_data.points[q]);
@@ -918,7 +998,7 @@ namespace ember
       {
         std::ostringstream s;
         s << "mechanics: the energy balance error " << error << " exceeds Mechanics/Energy error limit = "
-          << energy_error_limit << " at t = " << end << " s; the last good output is at t = "
+          << energy_error_limit << " at t = " << end << " s; the last good output (fields or time series) is at t = "
           << last_output_time << " s";
         throw RunError(s.str());
       }
@@ -1012,6 +1092,7 @@ namespace ember
     const unsigned int n_ranks = dealii::Utilities::MPI::n_mpi_processes(comm);
     std::vector<std::pair<std::string, double>> values;
     ShapeData<dim>                              data;
+    last_output_time = time_now;
     for (unsigned int p = 0; p < points.size(); ++p)
       {
         dealii::Tensor<1, dim> value;

@@ -12,6 +12,7 @@
 #include <ember/physics/physics.h>
 
 #include <array>
+#include <map>
 #include <memory>
 #include <set>
 #include <vector>
@@ -78,6 +79,8 @@ namespace ember
     double                         temperature;
     bool                           use_mean_dilatation;
     double                         energy_error_limit;
+    double                         minimum_step_fraction;
+    double                         initial_stable_step = 0;
     unsigned int                   verified_component;
 
     std::array<std::unique_ptr<dealii::FunctionParser<dim>>, dim> initial_displacement;
@@ -104,6 +107,13 @@ namespace ember
     std::array<dealii::PETScWrappers::MPI::Vector, dim> displacement;
     mutable std::array<dealii::PETScWrappers::MPI::Vector, dim> owned_work_vector;
     mutable std::array<dealii::PETScWrappers::MPI::Vector, dim> velocity_output;
+    /** Force accumulators (owned), kept to avoid re-allocation every sub-step. */
+    std::array<dealii::PETScWrappers::MPI::Vector, dim> internal_force, boundary_force;
+    /** The locally relevant unknowns and, per component, the displacement there. */
+    std::vector<dealii::types::global_dof_index> relevant_indices;
+    std::array<std::vector<double>, dim>          relevant_u;
+    /** Positions in relevant_indices of each cached cell's unknowns. */
+    mutable std::vector<std::vector<unsigned int>> cell_relevant;
 
     /**
      * Unknowns held strongly (FE): owned position k, component c, and whether
@@ -136,6 +146,19 @@ namespace ember
     double        max_contact_penetration = 0;
     EnergyAccount energy;
     mutable double last_output_time = 0;
+
+    /**
+     * Shape data of a cell (at the standard quadrature) and of a boundary
+     * face, computed on first use and kept: the reference configuration does
+     * not change, and an explicit run asks for them at every sub-step (RK
+     * shape functions are expensive to evaluate).
+     */
+    const ShapeData<dim> &
+    cell_shape(const cell_iterator &cell) const;
+    const ShapeData<dim> &
+    face_shape(const cell_iterator &cell, unsigned int face) const;
+    mutable std::vector<std::unique_ptr<ShapeData<dim>>> cell_shapes;
+    mutable std::map<unsigned int, ShapeData<dim>>        face_shapes;
 
     void
     assemble_lumped_mass();

@@ -1,0 +1,100 @@
+#!/usr/bin/python3
+"""Copper Taylor bar (prm/taylor_bar_copper.prm) with FE and CRK at several
+mesh resolutions: final length, impact-face (mushroom) radius and peak
+equivalent plastic strain, against the published ranges quoted in
+/work/shared/reference/README.md. Writes results.md and results.json."""
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+SCENE = os.path.join(ROOT, "prm", "taylor_bar_copper.prm")
+
+# Published ranges (reference README, "Taylor bar impact, copper").
+LENGTH_RANGE = (21.4e-3, 21.7e-3)
+RADIUS_RANGE = (7.0e-3, 7.2e-3)
+STRAIN_NEAR = 3.0
+
+
+def run(build, method, refinement, work):
+    out = os.path.join(work, f"{method}_r{refinement}")
+    command = [os.environ.get("EMBER", os.path.join(build, "ember")), "--deterministic", "--output-dir", out,
+               "--set", f"Discretization/Method={method}",
+               "--set", f"Geometry/Global refinement={refinement}", SCENE]
+    start = time.time()
+    done = subprocess.run(command, capture_output=True, text=True)
+    wall = time.time() - start
+    summary_file = os.path.join(out, "summary.json")
+    summary = json.load(open(summary_file)) if os.path.exists(summary_file) else {}
+    results = summary.get("results", {})
+    return {
+        "method": method,
+        "refinement": refinement,
+        "cells": 10 * 4 ** refinement,
+        "status": summary.get("status", "none") if done.returncode == 0 else "failed",
+        "message": summary.get("message", done.stderr.strip()[-300:]),
+        "final_length": results.get("final_length"),
+        "mushroom_radius": results.get("mushroom_radius"),
+        "max_plastic_strain": results.get("max_plastic_strain"),
+        "energy_balance_error": results.get("max_energy_balance_error"),
+        "substeps": results.get("mechanics_substeps"),
+        "wall_seconds": wall,
+    }
+
+
+def millimetres(x):
+    return f"{x * 1e3:.2f}" if x is not None else "-"
+
+
+def number(x, form):
+    return form.format(x) if x is not None else "-"
+
+
+def within(value, bounds):
+    return value is not None and bounds[0] <= value <= bounds[1]
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--build", default=os.path.join(ROOT, "build"))
+    parser.add_argument("--refinements", default="2,3,4")
+    parser.add_argument("--methods", default="fe,crk")
+    parser.add_argument("--work", default="/tmp/ember_taylor_bar")
+    args = parser.parse_args()
+
+    rows = []
+    for method in args.methods.split(","):
+        for r in [int(x) for x in args.refinements.split(",")]:
+            row = run(args.build, method, r, args.work)
+            rows.append(row)
+            print(json.dumps(row), flush=True)
+
+    json.dump(rows, open(os.path.join(HERE, "results.json"), "w"), indent=1)
+    with open(os.path.join(HERE, "results.md"), "w") as md:
+        md.write("# Copper Taylor bar, 227 m/s, 80 us (prm/taylor_bar_copper.prm)\n\n")
+        md.write(f"Published: final length {LENGTH_RANGE[0]*1e3:.1f}-{LENGTH_RANGE[1]*1e3:.1f} mm, "
+                 f"mushroom radius {RADIUS_RANGE[0]*1e3:.1f}-{RADIUS_RANGE[1]*1e3:.1f} mm, "
+                 f"peak plastic strain near {STRAIN_NEAR:g} (/work/shared/reference/README.md).\n\n")
+        md.write("| method | cells | status | final length (mm) | in range | mushroom radius (mm) | in range "
+                 "| peak eps_p | max energy error | sub-steps | wall (s) |\n")
+        md.write("|---|---|---|---|---|---|---|---|---|---|---|\n")
+        for row in rows:
+            md.write("| " + " | ".join([
+                row["method"], str(row["cells"]), row["status"],
+                millimetres(row["final_length"]),
+                "yes" if within(row["final_length"], LENGTH_RANGE) else "no",
+                millimetres(row["mushroom_radius"]),
+                "yes" if within(row["mushroom_radius"], RADIUS_RANGE) else "no",
+                number(row["max_plastic_strain"], "{:.2f}"),
+                number(row["energy_balance_error"], "{:.2e}"),
+                str(row["substeps"]), f"{row['wall_seconds']:.1f}"]) + " |\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
