@@ -59,21 +59,8 @@ def within(value, bounds):
     return value is not None and bounds[0] <= value <= bounds[1]
 
 
-def main():
-    parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--build", default=os.path.join(ROOT, "build"))
-    parser.add_argument("--refinements", default="2,3,4")
-    parser.add_argument("--methods", default="fe,crk")
-    parser.add_argument("--work", default="/tmp/ember_taylor_bar")
-    args = parser.parse_args()
-
-    rows = []
-    for method in args.methods.split(","):
-        for r in [int(x) for x in args.refinements.split(",")]:
-            row = run(args.build, method, r, args.work)
-            rows.append(row)
-            print(json.dumps(row), flush=True)
-
+def write_tables(rows):
+    """results.json and results.md from the rows measured so far."""
     json.dump(rows, open(os.path.join(HERE, "results.json"), "w"), indent=1)
     with open(os.path.join(HERE, "results.md"), "w") as md:
         md.write("# Copper Taylor bar, 227 m/s, 80 us (prm/taylor_bar_copper.prm)\n\n")
@@ -93,6 +80,29 @@ def main():
                 number(row["max_plastic_strain"], "{:.2f}"),
                 number(row["energy_balance_error"], "{:.2e}"),
                 str(row["substeps"]), f"{row['wall_seconds']:.1f}"]) + " |\n")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--build", default=os.path.join(ROOT, "build"))
+    parser.add_argument("--refinements", default="1,2,3")
+    parser.add_argument("--methods", default="fe,crk")
+    parser.add_argument("--work", default="/tmp/ember_taylor_bar")
+    parser.add_argument("--tabulate", metavar="LOG",
+                        help="only write the tables from the JSON lines a previous run printed")
+    args = parser.parse_args()
+    if args.tabulate:
+        write_tables([json.loads(line) for line in open(args.tabulate) if line.startswith("{")])
+        return 0
+
+    rows = []
+    for method in args.methods.split(","):
+        for r in [int(x) for x in args.refinements.split(",")]:
+            row = run(args.build, method, r, args.work)
+            rows.append(row)
+            print(json.dumps(row), flush=True)
+            write_tables(rows)
+
     return 0
 
 
