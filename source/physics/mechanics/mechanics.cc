@@ -1017,6 +1017,16 @@ namespace ember
         velocity_output[c] = owned_work_vector[c];
         basis->add_to_output(data_out, velocity_output[c], std::string("velocity_") + component_names[c]);
       }
+    // The largest equivalent plastic strain of each cell's points, as cell data.
+    const unsigned int n_sv = material->n_state_variables();
+    cell_plastic_strain.reinit(context.domain.triangulation().n_active_cells());
+    for (const auto &cell : context.domain.triangulation().active_cell_iterators())
+      if (cell->is_locally_owned())
+        for (unsigned int q = 0; q < basis->cell_quadrature().size(); ++q)
+          cell_plastic_strain[cell->active_cell_index()] =
+            std::max<float>(cell_plastic_strain[cell->active_cell_index()],
+                            point_state.at(cell, q)[n_sv + plastic_strain]);
+    data_out.add_data_vector(cell_plastic_strain, "plastic_strain", dealii::DataOut<dim>::type_cell_data);
   }
 
   template <int dim>

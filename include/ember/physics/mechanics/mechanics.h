@@ -2,6 +2,7 @@
 
 #include <deal.II/base/function_parser.h>
 #include <deal.II/lac/petsc_vector.h>
+#include <deal.II/lac/vector.h>
 
 #include <ember/discretization/basis.h>
 #include <ember/discretization/quadrature_point_state.h>
@@ -107,6 +108,7 @@ namespace ember
     std::array<dealii::PETScWrappers::MPI::Vector, dim> displacement;
     mutable std::array<dealii::PETScWrappers::MPI::Vector, dim> owned_work_vector;
     mutable std::array<dealii::PETScWrappers::MPI::Vector, dim> velocity_output;
+    mutable dealii::Vector<float>                                cell_plastic_strain;
     /** Force accumulators (owned), kept to avoid re-allocation every sub-step. */
     std::array<dealii::PETScWrappers::MPI::Vector, dim> internal_force, boundary_force;
     /** The locally relevant unknowns and, per component, the displacement there. */
