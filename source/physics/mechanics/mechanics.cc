@@ -8,6 +8,7 @@
 #include <ember/base/input_error.h>
 #include <ember/base/scene.h>
 #include <ember/geometry/domain.h>
+#include <ember/physics/heat/heat_conduction.h>
 #include <ember/physics/mechanics/mechanics.h>
 #include <ember/physics/registry.h>
 
@@ -29,6 +30,8 @@ namespace ember
       stored_energy_density = 0,    ///< J/m^3, after the last increment
       dissipated_energy_density,    ///< J/m^3, accumulated since the start
       plastic_strain,               ///< equivalent plastic strain
+      point_temperature,            ///< K, what the material sees
+      dissipated_at_exchange,       ///< J/m^3, the dissipated energy density when heat last took its share
       n_point_extras
     };
 
@@ -94,7 +97,19 @@ namespace ember
     prm.declare_entry("Temperature",
                       "293",
                       Double(),
-                      "Temperature the material models see (K), uniform.");
+                      "Initial temperature the material models see (K), uniform; with heat "
+                      "enabled they see heat's temperature field instead.");
+    prm.declare_entry("Plastic work to heat",
+                      "0.9",
+                      Double(0, 1),
+                      "Fraction of the dissipated (plastic) work that becomes heat, the "
+                      "Taylor-Quinney coefficient. With heat enabled it is added to heat's field "
+                      "every macro step; otherwise each point heats adiabatically.");
+    prm.declare_entry("Specific heat",
+                      "385",
+                      Double(),
+                      "Specific heat c (J/(kg K)) of the adiabatic point heating when heat is not "
+                      "enabled (heat's own c otherwise); must be positive.");
     prm.declare_entry("Mean dilatation",
                       "true",
                       Bool(),
@@ -185,6 +200,8 @@ namespace ember
       scene.fail("Mechanics/CFL safety factor", "must not exceed 1 (central differences go unstable)");
     penalty_factor      = scene.get_positive_double("Mechanics/Penalty factor");
     temperature         = scene.get_positive_double("Mechanics/Temperature");
+    plastic_work_to_heat = scene.get_nonnegative_double("Mechanics/Plastic work to heat");
+    specific_heat        = scene.get_positive_double("Mechanics/Specific heat");
     use_mean_dilatation = scene.get_bool("Mechanics/Mean dilatation");
     energy_error_limit  = scene.get_nonnegative_double("Mechanics/Energy error limit");
     minimum_step_fraction = scene.get_nonnegative_double("Mechanics/Minimum step fraction");
@@ -359,6 +376,86 @@ namespace ember
                 << ", material " << material->name()
                 << (use_mean_dilatation ? ", mean dilatation" : "")
                 << (strong_boundaries ? ", strong" : ", penalty") << " boundary conditions" << std::endl;
+  }
+
+  template <int dim>
+  void
+  Mechanics<dim>::connect(const std::vector<Physics<dim> *> &all)
+  {
+    for (Physics<dim> *p : all)
+      if (auto *h = dynamic_cast<HeatConduction<dim> *>(p))
+        heat = h;
+    if (heat == nullptr)
+      {
+        context.log << "  mechanics: heat is not enabled: plastic work heats each point adiabatically"
+                    << std::endl;
+        return;
+      }
+    // Point values are exchanged at the cell quadrature points, which both
+    // bases take from the same Discretization section.
+    AssertThrow(heat->temperature_basis().cell_quadrature().size() == basis->cell_quadrature().size(),
+                dealii::ExcMessage("heat and mechanics use different cell quadratures"));
+    context.log << "  mechanics: plastic work goes to heat's field every macro step" << std::endl;
+  }
+
+  template <int dim>
+  double
+  Mechanics<dim>::heat_content() const
+  {
+    const Basis<dim> &heat_basis = heat->temperature_basis();
+    ShapeData<dim>    data;
+    std::vector<double> T;
+    double            content = 0;
+    for (const auto &cell : context.domain.triangulation().active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          heat_basis.reinit(cell, data);
+          heat->temperature_at_points(data, T);
+          for (unsigned int q = 0; q < data.n_points(); ++q)
+            content += heat->density_value() * heat->specific_heat_value() * T[q] * data.JxW[q];
+        }
+    return dealii::Utilities::MPI::sum(content, context.domain.communicator());
+  }
+
+  template <int dim>
+  void
+  Mechanics<dim>::exchange_heat()
+  {
+    dealii::TimerOutput::Scope scope(context.timer, "mechanics: heat exchange");
+    const unsigned int         n_sv = material->n_state_variables();
+    const double               rho_c = heat->density_value() * heat->specific_heat_value();
+    const Basis<dim> &         heat_basis = heat->temperature_basis();
+    QuadraturePointState       increments;
+    increments.reinit(context.domain.triangulation(), basis->cell_quadrature().size(), 1);
+    double heat_now = 0;
+    for (const auto &cell : context.domain.triangulation().active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          const ShapeData<dim> &data = cell_shape(cell);
+          for (unsigned int q = 0; q < data.n_points(); ++q)
+            {
+              double *     state = point_state.at(cell, q);
+              const double q_v   = plastic_work_to_heat *
+                                 (state[n_sv + dissipated_energy_density] - state[n_sv + dissipated_at_exchange]);
+              state[n_sv + dissipated_at_exchange] = state[n_sv + dissipated_energy_density];
+              increments.at(cell, q)[0]             = q_v / rho_c;
+              heat_now += q_v * data.JxW[q];
+            }
+        }
+    plastic_heat += dealii::Utilities::MPI::sum(heat_now, context.domain.communicator());
+    heat->add_temperature_increment(increments, 0);
+
+    // The material sees heat's temperature at its points from now on.
+    ShapeData<dim>      data;
+    std::vector<double> T;
+    for (const auto &cell : context.domain.triangulation().active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          heat_basis.reinit(cell, data);
+          heat->temperature_at_points(data, T);
+          for (unsigned int q = 0; q < data.n_points(); ++q)
+            point_state.at(cell, q)[n_sv + point_temperature] = T[q];
+        }
   }
 
   template <int dim>
@@ -575,6 +672,7 @@ namespace ember
         material->initialize_state(state);
         for (unsigned int e = 0; e < n_point_extras; ++e)
           state[material->n_state_variables() + e] = 0;
+        state[material->n_state_variables() + point_temperature] = temperature;
       }
 
     // The CRK penalty pulls boundary points towards the displacement the
@@ -595,6 +693,23 @@ namespace ember
                 face_displacement[slot][q][c] = initial_displacement[c]->value(face_data.points[q]);
           }
 
+    if (heat != nullptr)
+      {
+        // heat initialized before or after mechanics: read its initial field here.
+        heat->initialize(start_time);
+        initial_heat_content = heat_content();
+        plastic_heat         = 0;
+        ShapeData<dim>      data;
+        std::vector<double> T;
+        for (const auto &cell : context.domain.triangulation().active_cell_iterators())
+          if (cell->is_locally_owned())
+            {
+              heat->temperature_basis().reinit(cell, data);
+              heat->temperature_at_points(data, T);
+              for (unsigned int q = 0; q < data.n_points(); ++q)
+                point_state.at(cell, q)[material->n_state_variables() + point_temperature] = T[q];
+            }
+      }
     energy              = EnergyAccount();
     initial_stable_step = 0;
     compute_forces(start_time, 0.0);
@@ -697,7 +812,7 @@ namespace ember
               MaterialResponse response;
               try
                 {
-                  response = material->update(F_material[q], dt, temperature, state);
+                  response = material->update(F_material[q], dt, state[n_sv + point_temperature], state);
                 }
               catch (const std::exception &e)
                 {
@@ -714,6 +829,9 @@ namespace ember
                 }
               state[n_sv + stored_energy_density] = response.stored_energy;
               state[n_sv + dissipated_energy_density] += response.dissipated_energy;
+              if (heat == nullptr)
+                state[n_sv + point_temperature] +=
+                  plastic_work_to_heat * response.dissipated_energy / (material->density() * specific_heat);
               state[n_sv + plastic_strain] = response.equivalent_plastic_strain;
               stored += W[q] * response.stored_energy;
               dissipated += W[q] * state[n_sv + dissipated_energy_density];
@@ -992,6 +1110,8 @@ namespace ember
       }
     time_now       = end;
     energy.kinetic = kinetic_energy();
+    if (heat != nullptr)
+      exchange_heat();
     const double error = energy.relative_balance_error();
     max_energy_error   = std::max(max_energy_error, error);
     if (energy_error_limit > 0 && error > energy_error_limit)
@@ -1159,6 +1279,21 @@ namespace ember
     results["mechanics_substeps"]      = n_substeps;
     results["mechanics_smallest_substep"] = smallest_step;
     results["max_energy_balance_error"]   = max_energy_error;
+    // Temperature of the points (K): adiabatic update, or heat's field.
+    {
+      const unsigned int n_sv    = material->n_state_variables();
+      double             T_max   = -std::numeric_limits<double>::max();
+      for (unsigned int p = 0; p < point_state.n_points(); ++p)
+        T_max = std::max(T_max, point_state.point(p)[n_sv + point_temperature]);
+      results["max_point_temperature"] = dealii::Utilities::MPI::max(T_max, context.domain.communicator());
+    }
+    if (heat != nullptr)
+      {
+        // What heat's field gained against what it was given: the projection
+        // of point increments must conserve energy (insulated bodies).
+        results["plastic_heat"]               = plastic_heat;
+        results["heat_content_gain"]          = heat_content() - initial_heat_content;
+      }
     if (!contact_ids.empty())
       {
         double length, radius;

@@ -20,6 +20,9 @@
 
 namespace ember
 {
+  template <int dim>
+  class HeatConduction;
+
   /**
    * Explicit total-Lagrangian dynamics of a solid (doc/mechanics.md):
    *
@@ -50,6 +53,8 @@ namespace ember
     provided_fields() const override;
     void
     setup() override;
+    void
+    connect(const std::vector<Physics<dim> *> &all) override;
     bool
     is_transient() const override;
     void
@@ -80,6 +85,15 @@ namespace ember
     double                         temperature;
     bool                           use_mean_dilatation;
     double                         energy_error_limit;
+    /** Fraction of the plastic work that becomes heat (Taylor-Quinney coefficient). */
+    double                         plastic_work_to_heat;
+    /** Specific heat of the adiabatic point update (J/(kg K)), when heat is not enabled. */
+    double                         specific_heat;
+    /** The enabled heat physics, if any: the temperature comes from it and the plastic heat goes to it. */
+    HeatConduction<dim> *          heat = nullptr;
+    /** int rho c T dV of heat's field at the start, and the plastic heat handed over since. */
+    double                         initial_heat_content = 0;
+    double                         plastic_heat         = 0;
     double                         minimum_step_fraction;
     double                         initial_stable_step = 0;
     unsigned int                   verified_component;
@@ -183,6 +197,12 @@ namespace ember
     communicate_displacement();
     double
     kinetic_energy() const;
+    /** Hand the plastic heat of the last macro step to heat, and read its temperature at the points. */
+    void
+    exchange_heat();
+    /** int rho c T dV of heat's temperature field. */
+    double
+    heat_content() const;
     /** Current positions of the mesh vertices (all on the contact boundary if @p contact_only). */
     void
     deformed_extent(double &length, double &impact_radius) const;
