@@ -224,8 +224,9 @@ namespace ember
       {
         const auto it = std::find(std::begin(component_names), std::end(component_names), c);
         const unsigned int index = it - std::begin(component_names);
-        if (it == std::end(component_names) || (index >= dim && dim == 3))
+        if (it == std::end(component_names))
           scene.fail("Mechanics/Prescribed velocity components", "'" + c + "' is not one of x, y, z");
+        // A 2d scene ignores z, so the default "x, y, z" fits every dimension.
         if (index < dim)
           prescribed_component[index] = true;
       }
@@ -652,8 +653,7 @@ namespace ember
   void
   Mechanics<dim>::initialize(const double start_time)
   {
-    const MPI_Comm comm = context.domain.communicator();
-    time_now           = start_time;
+    time_now = start_time;
     for (unsigned int c = 0; c < dim; ++c)
       {
         initial_displacement[c]->set_time(start_time);
@@ -717,7 +717,6 @@ namespace ember
     energy.kinetic       = kinetic_energy();
     energy.initial_total = energy.kinetic + energy.stored;
     smallest_step        = stable_step;
-    (void)comm;
   }
 
   template <int dim>

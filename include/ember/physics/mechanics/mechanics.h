@@ -203,7 +203,11 @@ namespace ember
     /** int rho c T dV of heat's temperature field. */
     double
     heat_content() const;
-    /** Current positions of the mesh vertices (all on the contact boundary if @p contact_only). */
+    /**
+     * From the current positions of the mesh vertices: their extent along the
+     * last axis (@p length) and the largest distance from that axis of a
+     * contact-face vertex (@p impact_radius).
+     */
     void
     deformed_extent(double &length, double &impact_radius) const;
   };
