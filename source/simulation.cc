@@ -121,8 +121,21 @@ namespace ember
         }
       return points;
     }
-
   } // namespace
+
+  JsonValue
+  summary_header(const Scene &scene, const unsigned int dim, MPI_Comm comm, const std::string &directory)
+  {
+    JsonValue summary           = JsonValue::object();
+    summary["ember_version"]    = EMBER_VERSION;
+    summary["scene"]            = scene.file();
+    summary["dimension"]        = dim;
+    summary["physics"]          = scene.get_list("Physics/Enabled");
+    summary["method"]           = scene.get("Discretization/Method");
+    summary["mpi_ranks"]        = dealii::Utilities::MPI::n_mpi_processes(comm);
+    summary["output_directory"] = directory;
+    return summary;
+  }
 
   std::string
   output_directory(const Scene &scene, const RunOptions &options)
@@ -185,14 +198,7 @@ namespace ember
     // Timed on each rank by itself (no communicator): a failing run must be
     // able to unwind without a collective call in the timer's destructor.
     dealii::TimerOutput timer(log, dealii::TimerOutput::never, dealii::TimerOutput::wall_times);
-    JsonValue           summary = JsonValue::object();
-    summary["ember_version"]    = EMBER_VERSION;
-    summary["scene"]            = scene.file();
-    summary["dimension"]        = dim;
-    summary["physics"]          = enabled;
-    summary["method"]           = scene.get("Discretization/Method");
-    summary["mpi_ranks"]        = n_ranks;
-    summary["output_directory"] = directory;
+    JsonValue           summary = summary_header(scene, dim, comm, directory);
 
     log << "Ember " << EMBER_VERSION << ": scene " << scene.file() << ", " << dim << "d";
     if (!options.deterministic)

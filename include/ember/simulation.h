@@ -40,6 +40,13 @@ namespace ember
   std::string
   output_directory(const Scene &scene, const RunOptions &options);
 
+  /**
+   * The head of summary.json: version, scene, dimension, physics, method,
+   * ranks and output folder (what a run, or a study of runs, ran).
+   */
+  JsonValue
+  summary_header(const Scene &scene, unsigned int dim, MPI_Comm comm, const std::string &directory);
+
   /** Declare every parameter of Ember: global sections and each registered physics. */
   void
   declare_all_parameters(dealii::ParameterHandler &prm);

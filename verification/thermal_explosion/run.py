@@ -27,10 +27,13 @@ parser = argparse.ArgumentParser()
 parser.add_argument("--build", default=os.path.join(root, "build"))
 parser.add_argument("--crk-refinement", type=int, default=7)
 parser.add_argument("--skip-ranks", action="store_true")
+parser.add_argument("--only-ranks", action="store_true", help="part 3 alone (appends to results.md)")
 args = parser.parse_args()
 work = os.path.join(args.build, "verification", "thermal_explosion")
 ember = os.path.join(args.build, "ember")
 env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+sphere = "prm/pbx9501_sphere_hot_bath.prm"
+disk = "prm/pbx9501_disk_hot_bath.prm"
 
 
 def run(name, scene, settings, ranks=1):
@@ -56,56 +59,57 @@ def history(out, column="T(p1)"):
 
 lines = []
 
-# 1. Seed sphere histories.
-sphere = "prm/pbx9501_sphere_hot_bath.prm"
-cases = [("sphere_fe_475", ["Time/End time=100", "Time/Time step=2"], "FE Q2, 475 K"),
-         ("sphere_crk_475", ["Time/End time=100", "Time/Time step=2", "Discretization/Method=crk"], "CRK linear, 475 K"),
-         ("sphere_fe_460", ["Time/End time=1500", "Heat/Fixed temperature=460", "Heat/Initial temperature=460"],
-          "FE Q2, 460 K")]
-lines += ["## Seed sphere (r = 1 cm, T_c = 467.99 K by the formula)", "",
-          "| case | ignition time (s) | centre T at the end (K) | wall (s) |", "|---|---|---|---|"]
-curves = []
-for name, settings, label in cases:
-    out, s, wall = run(name, sphere, settings)
-    r = s["results"]
-    ignition = r.get("ignition_time")
-    lines.append(f"| {label} | {ignition if ignition is not None else 'none'} | {r['T(p1)']:.2f} | {wall:.1f} |")
-    curves.append((label, history(out)))
+# 1. Seed sphere histories (and 2. below), unless only part 3 is asked for.
+if not args.only_ranks:
+    cases = [("sphere_fe_475", ["Time/End time=100", "Time/Time step=2"], "FE Q2, 475 K"),
+             ("sphere_crk_475", ["Time/End time=100", "Time/Time step=2", "Discretization/Method=crk"], "CRK linear, 475 K"),
+             ("sphere_fe_460", ["Time/End time=1500", "Heat/Fixed temperature=460", "Heat/Initial temperature=460"],
+              "FE Q2, 460 K")]
+    lines += ["## Seed sphere (r = 1 cm, T_c = 467.99 K by the formula)", "",
+              "| case | ignition time (s) | centre T at the end (K) | wall (s) |", "|---|---|---|---|"]
+    curves = []
+    for name, settings, label in cases:
+        out, s, wall = run(name, sphere, settings)
+        r = s["results"]
+        ignition = r.get("ignition_time")
+        lines.append(f"| {label} | {ignition if ignition is not None else 'none'} | {r['T(p1)']:.2f} | {wall:.1f} |")
+        curves.append((label, history(out)))
 
-import matplotlib
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
-fig, ax = plt.subplots(1, 2, figsize=(10, 4))
-for label, (t, T) in curves:
-    target = ax[1] if "460" in label else ax[0]
-    target.plot(t, T, label=label)
-ax[0].set_title("bath 475 K: runaway at the centre")
-ax[1].set_title("bath 460 K: a steady, hotter centre")
-for a in ax:
-    a.set_xlabel("t (s)")
-    a.set_ylabel("centre temperature (K)")
-    a.legend()
-fig.tight_layout()
-os.makedirs(os.path.join(root, "doc", "figures"), exist_ok=True)
-fig.savefig(os.path.join(root, "doc", "figures", "pbx9501_sphere_hot_bath.png"), dpi=120)
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(1, 2, figsize=(10, 4))
+    for label, (t, T) in curves:
+        target = ax[1] if "460" in label else ax[0]
+        target.plot(t, T, label=label)
+    ax[0].set_title("bath 475 K: runaway at the centre")
+    ax[1].set_title("bath 460 K: a steady, hotter centre")
+    for a in ax:
+        a.set_xlabel("t (s)")
+        a.set_ylabel("centre temperature (K)")
+        a.legend()
+    fig.tight_layout()
+    os.makedirs(os.path.join(root, "doc", "figures"), exist_ok=True)
+    fig.savefig(os.path.join(root, "doc", "figures", "pbx9501_sphere_hot_bath.png"), dpi=120)
 
-# 2. Monolithic against Strang on the disk at 470 K.
-disk = "prm/pbx9501_disk_hot_bath.prm"
-_, reference, _ = run("disk_reference", disk, ["Time/Time step=5", "Chemistry/ARKODE/Relative tolerance=1e-9",
-                                                "Chemistry/ARKODE/Absolute tolerance=1e-11"])
-t_ref = reference["results"]["ignition_time"]
-lines += ["", f"## Coupling: disk r = 1 cm at 470 K, FE Q1 (reference: monolithic, rtol 1e-9, ignition at {t_ref:.4f} s)", "",
-          "| coupling | macro step (s) | ARKODE rtol | ignition time (s) | relative error | wall (s) | ARKODE steps |",
-          "|---|---|---|---|---|---|---|"]
-variants = [("monolithic", 20, 1e-4), ("monolithic", 20, 1e-6), ("strang", 8, 1e-6), ("strang", 4, 1e-6),
-            ("strang", 2, 1e-6), ("strang", 1, 1e-6)]
-for coupling, step, rtol in variants:
-    _, s, wall = run(f"disk_{coupling}_{step}_{rtol:g}", disk,
-                     [f"Chemistry/Coupling={coupling}", f"Time/Time step={step}",
-                      f"Chemistry/ARKODE/Relative tolerance={rtol}", f"Chemistry/ARKODE/Absolute tolerance={rtol * 1e-2}"])
-    t = s["results"]["ignition_time"]
-    lines.append(f"| {coupling} | {step} | {rtol:g} | {t:.4f} | {abs(t - t_ref) / t_ref:.2e} | {wall:.2f} | "
-                 f"{s['results']['arkode']['steps']} |")
+    # 2. Monolithic against Strang on the disk at 470 K.
+    _, reference, _ = run("disk_reference", disk, ["Time/Time step=5", "Chemistry/ARKODE/Relative tolerance=1e-9",
+                                                    "Chemistry/ARKODE/Absolute tolerance=1e-11"])
+    t_ref = reference["results"]["ignition_time"]
+    lines += ["", f"## Coupling: disk r = 1 cm at 470 K, FE Q1 (reference: monolithic, rtol 1e-9, ignition at {t_ref:.4f} s)", "",
+              "| coupling | macro step (s) | ARKODE rtol | ignition time (s) | relative error | wall (s) | ARKODE steps |",
+              "|---|---|---|---|---|---|---|"]
+    variants = [("monolithic", 20, 1e-4), ("monolithic", 20, 1e-6), ("strang", 8, 1e-6), ("strang", 4, 1e-6),
+                ("strang", 2, 1e-6), ("strang", 1, 1e-6)]
+    for coupling, step, rtol in variants:
+        _, s, wall = run(f"disk_{coupling}_{step}_{rtol:g}", disk,
+                         [f"Chemistry/Coupling={coupling}", f"Time/Time step={step}",
+                          f"Chemistry/ARKODE/Relative tolerance={rtol}", f"Chemistry/ARKODE/Absolute tolerance={rtol * 1e-2}"])
+        t = s["results"]["ignition_time"]
+        lines.append(f"| {coupling} | {step} | {rtol:g} | {t:.4f} | {abs(t - t_ref) / t_ref:.2e} | {wall:.2f} | "
+                     f"{s['results']['arkode']['steps']} |")
+
+
 
 # 3. A large CRK disk on 1 and 2 ranks.
 if not args.skip_ranks:
@@ -114,9 +118,10 @@ if not args.skip_ranks:
               "|---|---|---|---|---|---|---|"]
     base = None
     for ranks in (1, 2):
-        _, s, wall = run(f"crk_disk_{ranks}", disk,
+        _, s, wall = run(f"crk_disk_r{args.crk_refinement}_{ranks}", disk,
                          ["Discretization/Method=crk", f"Geometry/Global refinement={args.crk_refinement}",
-                          "Chemistry/Coupling=strang", "Time/Time step=2", "Time/End time=200"], ranks)
+                          "Chemistry/Coupling=strang", "Time/Time step=2", "Time/End time=200",
+                          "Heat/Linear solver/Solver=mumps"], ranks)
         timers = s["timers"]
         conduction = sum(v for k, v in timers.items() if k.startswith("heat:"))
         chemistry = sum(v for k, v in timers.items() if k.startswith("chemistry:"))
@@ -126,7 +131,7 @@ if not args.skip_ranks:
                      f"{base / wall:.2f} |")
 
 table = "\n".join(lines) + "\n"
-with open(os.path.join(here, "results.md"), "w") as f:
+with open(os.path.join(here, "results.md"), "a" if args.only_ranks else "w") as f:
     f.write(f"Measured {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} on this machine "
             f"({os.cpu_count()} cores) in one invocation of run.py.\n\n" + table)
 print(table)

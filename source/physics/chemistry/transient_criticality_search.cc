@@ -93,14 +93,7 @@ namespace ember
       }
     MPI_Barrier(comm);
 
-    JsonValue summary            = JsonValue::object();
-    summary["ember_version"]     = EMBER_VERSION;
-    summary["scene"]             = scene.file();
-    summary["dimension"]         = dim;
-    summary["physics"]           = scene.get_list("Physics/Enabled");
-    summary["method"]            = scene.get("Discretization/Method");
-    summary["mpi_ranks"]         = dealii::Utilities::MPI::n_mpi_processes(comm);
-    summary["output_directory"]  = directory;
+    JsonValue          summary   = summary_header(scene, dim, comm, directory);
     JsonValue          results   = JsonValue::object();
     std::vector<Trial> trials;
 
