@@ -11,6 +11,7 @@
 #include <ember/physics/chemistry/frank_kamenetskii.h>
 #include <ember/physics/chemistry/monolithic_thermal_chemistry.h>
 #include <ember/physics/heat/heat_conduction.h>
+#include <ember/physics/mechanics/mechanics.h>
 #include <ember/physics/registry.h>
 
 #include <algorithm>
@@ -129,6 +130,16 @@ namespace ember
     settings.points_per_batch   = scene.get_integer("Chemistry/ARKODE/Points per batch");
     const auto enabled = scene.get_list("Physics/Enabled");
     with_heat          = std::find(enabled.begin(), enabled.end(), "heat") != enabled.end();
+    const bool with_mechanics = std::find(enabled.begin(), enabled.end(), "mechanics") != enabled.end();
+    // Without heat, chemistry's adiabatic reactors are points of their own,
+    // which never see the temperature mechanics' plastic work raises at its
+    // points: the run would ignore the coupling the scene asks for.
+    if (with_mechanics && !with_heat)
+      scene.fail("Physics/Enabled",
+                 "chemistry with mechanics needs heat: plastic heat reaches the reacting points "
+                 "through heat's temperature field (enable mechanics, heat, chemistry)");
+    if (with_mechanics && with_heat && scene.get("Heat/Time integration") == "steady")
+      scene.fail("Heat/Time integration", "mechanics with heat and chemistry needs transient heat");
     // The run stops at ignition. A uniform point pins the crossing by
     // re-integration, with the rates held above 10 T_ign; a field run lets
     // reactions die off above 2 T_ign so its last step stays bounded.
@@ -248,8 +259,12 @@ namespace ember
   Chemistry<dim>::connect(const std::vector<Physics<dim> *> &all)
   {
     for (Physics<dim> *p : all)
-      if (auto *h = dynamic_cast<HeatConduction<dim> *>(p))
-        heat = h;
+      {
+        if (auto *h = dynamic_cast<HeatConduction<dim> *>(p))
+          heat = h;
+        if (auto *m = dynamic_cast<Mechanics<dim> *>(p))
+          mechanics = m;
+      }
     if (heat == nullptr)
       return;
     heat->hand_over_time_stepping();
@@ -297,6 +312,7 @@ namespace ember
   Chemistry<dim>::initialize(const double start_time)
   {
     ignition_time = -1;
+    chemical_heat = 0;
     const unsigned int s = reactors->stride();
     for (unsigned int p = 0; p < state.n_points(); ++p)
       {
@@ -404,6 +420,11 @@ namespace ember
 
     if (monolithic)
       {
+        // Mechanics added its plastic heat to heat's field since the last
+        // step: ARKODE, which would go on from its own copy of the state,
+        // starts again from the field as it is now.
+        if (mechanics != nullptr)
+          monolithic->restart_integrator();
         const double crossing = monolithic->advance(t, dt);
         gather_temperature();
         if (crossing >= 0)
@@ -428,8 +449,14 @@ namespace ember
             before[p] = state.point(p)[0];
           reactors->integrate(state.data, t, t + dt, specific_heat);
           // The field takes the increments; the points take the field back next step.
+          double released = 0;
           for (unsigned int p = 0; p < state.n_points(); ++p)
-            state.data[p * s] -= before[p];
+            {
+              state.data[p * s] -= before[p];
+              released += state.data[p * s] * weights[p];
+            }
+          chemical_heat += heat->density_value() * specific_heat *
+                           dealii::Utilities::MPI::sum(released, context.domain.communicator());
         }
         heat->add_temperature_increment(state, 0);
         heat->conduct(t + dt / 2, dt / 2);
@@ -510,6 +537,49 @@ namespace ember
     state.data = y_high;
     context.log << "  chemistry: ignition (T > " << ignition_temperature << " K) at t = " << ignition_time << " s"
                 << std::endl;
+  }
+
+  template <int dim>
+  void
+  Chemistry<dim>::write_coupled_energy_account(JsonValue &results) const
+  {
+    const MPI_Comm comm  = context.domain.communicator();
+    const Scene &  scene = context.scene;
+    double         T_max = -std::numeric_limits<double>::max(), burnt = 0;
+    for (unsigned int p = 0; p < state.n_points(); ++p)
+      {
+        T_max = std::max(T_max, state.point(p)[0]);
+        burnt += (1 - state.point(p)[1]) * weights[p];
+      }
+    results["peak_point_temperature"] = dealii::Utilities::MPI::max(T_max, comm);
+
+    // Heat's field holds the initial content, the plastic heat mechanics gave
+    // it and the reaction heat: conduction moves energy but does not make it
+    // (insulated body, no source). The monolithic system's reaction heat is
+    // read from the burnt mass of a one-step model.
+    double released = chemical_heat;
+    if (monolithic)
+      {
+        if (!(model.depletes() && model.n_species() == 1))
+          return;
+        released = heat->density_value() * model.complete_heat_release() * dealii::Utilities::MPI::sum(burnt, comm);
+      }
+    const double plastic = mechanics->plastic_heat_given_to_heat();
+    const double gain    = mechanics->heat_content_gain();
+    const double error   = std::abs(gain - plastic - released) / std::max(plastic + released, 1e-300);
+    results["chemical_heat"]                = released;
+    results["coupled_energy_balance_error"] = error;
+    const bool closed = trim(scene.get("Heat/Fixed temperature boundaries")).empty() &&
+                        trim(scene.get("Heat/Heat flux boundaries")).empty() &&
+                        trim(scene.get("Heat/Convective boundaries")).empty() && trim(scene.get("Heat/Source")) == "0";
+    std::ostringstream s;
+    s << "  chemistry: heat content gain " << gain << " J = plastic heat " << plastic << " J + reaction heat "
+      << released << " J to " << error;
+    context.log << s.str() << std::endl;
+    if (closed && plastic + released > 0 && !(error <= 1e-6))
+      throw RunError("chemistry: the coupled energy account does not close: heat's field gained " +
+                     std::to_string(gain) + " J, mechanics gave " + std::to_string(plastic) +
+                     " J and the reaction " + std::to_string(released) + " J");
   }
 
   template <int dim>
@@ -675,6 +745,9 @@ namespace ember
         context.log << "  chemistry: " << (settings.method == "arkode" || monolithic ? "ARKODE " : "backward Euler ")
                     << total.to_string() << std::endl;
       }
+
+    if (mechanics != nullptr)
+      write_coupled_energy_account(results);
 
     if (ignition_temperature > 0 || ignition_heating_rate > 0)
       {

@@ -425,7 +425,6 @@ namespace ember
     dealii::TimerOutput::Scope scope(context.timer, "mechanics: heat exchange");
     const unsigned int         n_sv = material->n_state_variables();
     const double               rho_c = heat->density_value() * heat->specific_heat_value();
-    const Basis<dim> &         heat_basis = heat->temperature_basis();
     QuadraturePointState       increments;
     increments.reinit(context.domain.triangulation(), basis->cell_quadrature().size(), 1);
     double heat_now = 0;
@@ -445,8 +444,16 @@ namespace ember
         }
     plastic_heat += dealii::Utilities::MPI::sum(heat_now, context.domain.communicator());
     heat->add_temperature_increment(increments, 0);
+    read_heat_temperature();
+  }
 
+  template <int dim>
+  void
+  Mechanics<dim>::read_heat_temperature()
+  {
     // The material sees heat's temperature at its points from now on.
+    const unsigned int  n_sv       = material->n_state_variables();
+    const Basis<dim> &  heat_basis = heat->temperature_basis();
     ShapeData<dim>      data;
     std::vector<double> T;
     for (const auto &cell : context.domain.triangulation().active_cell_iterators())
@@ -457,6 +464,20 @@ namespace ember
           for (unsigned int q = 0; q < data.n_points(); ++q)
             point_state.at(cell, q)[n_sv + point_temperature] = T[q];
         }
+  }
+
+  template <int dim>
+  double
+  Mechanics<dim>::plastic_heat_given_to_heat() const
+  {
+    return plastic_heat;
+  }
+
+  template <int dim>
+  double
+  Mechanics<dim>::heat_content_gain() const
+  {
+    return heat != nullptr ? heat_content() - initial_heat_content : 0.0;
   }
 
   template <int dim>
@@ -1097,6 +1118,10 @@ namespace ember
   Mechanics<dim>::advance(const double time, const double time_step)
   {
     dealii::TimerOutput::Scope scope(context.timer, "mechanics: time stepping");
+    // Conduction and reaction (heat and chemistry advance after mechanics)
+    // changed the field since the last exchange: the material sees it now.
+    if (heat != nullptr)
+      read_heat_temperature();
     time_now         = time;
     const double end = time + time_step;
     // Equal sub-steps that land on the end of the macro step, re-chosen after

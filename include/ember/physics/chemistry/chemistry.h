@@ -15,6 +15,8 @@ namespace ember
   class HeatConduction;
   template <int dim>
   class MonolithicThermalChemistry;
+  template <int dim>
+  class Mechanics;
 
   /**
    * Arrhenius chemistry (zero-order, one-step or multi-step mechanisms) with
@@ -81,6 +83,10 @@ namespace ember
     /** Heat, when enabled (its clock is ours). */
     HeatConduction<dim> *heat = nullptr;
     std::unique_ptr<MonolithicThermalChemistry<dim>> monolithic;
+    /** Mechanics, when enabled: its plastic heat reaches us through heat's field. */
+    const Mechanics<dim> *mechanics = nullptr;
+    /** Reaction heat handed to heat's field (J, heat's measure; Strang). */
+    double chemical_heat = 0;
 
     /** One adiabatic point, no mesh (uniform initial temperature, no heat). */
     bool uniform = false;
@@ -105,6 +111,9 @@ namespace ember
 
     void
     gather_temperature();
+    /** With mechanics: peak temperature, and heat's gain against plastic plus reaction heat. */
+    void
+    write_coupled_energy_account(JsonValue &results) const;
     void
     scatter_increments();
     /** Peak of the ignition measure (T or heating rate) over all points, with its place. */

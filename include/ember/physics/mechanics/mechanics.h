@@ -74,6 +74,13 @@ namespace ember
     void
     write_results(JsonValue &results) const override;
 
+    /** The plastic heat handed to heat's field so far (J; planar measure, as heat's). */
+    double
+    plastic_heat_given_to_heat() const;
+    /** int rho c (T - T0) dV of heat's field (J; 0 without heat). */
+    double
+    heat_content_gain() const;
+
   private:
     using cell_iterator = typename Basis<dim>::cell_iterator;
 
@@ -200,6 +207,9 @@ namespace ember
     /** Hand the plastic heat of the last macro step to heat, and read its temperature at the points. */
     void
     exchange_heat();
+    /** Heat's temperature at the points, which the material sees. */
+    void
+    read_heat_temperature();
     /** int rho c T dV of heat's temperature field. */
     double
     heat_content() const;
