@@ -574,7 +574,7 @@ namespace ember
                         trim(scene.get("Heat/Convective boundaries")).empty() && trim(scene.get("Heat/Source")) == "0";
     std::ostringstream s;
     s << "  chemistry: heat content gain " << gain << " J = plastic heat " << plastic << " J + reaction heat "
-      << released << " J to " << error;
+      << released << " J (relative difference " << error << ")";
     context.log << s.str() << std::endl;
     if (closed && plastic + released > 0 && !(error <= 1e-6))
       throw RunError("chemistry: the coupled energy account does not close: heat's field gained " +
