@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Energetic Taylor bar (prm/taylor_bar_energetic_pbx9501.prm): FE against CRK.
 
 Usage: plot.py FE_OUTPUT_DIR CRK_OUTPUT_DIR

@@ -30,6 +30,11 @@ namespace ember
    *   strang      conduction dt/2, chemistry dt at every point, conduction dt/2;
    *   monolithic  one implicit ARKODE system for the temperature field and
    *               all reaction progress together.
+   * With mechanics too (mechanics, heat, chemistry), mechanics' plastic heat
+   * reaches the points through heat's field before chemistry steps; the
+   * monolithic integrator restarts from the field every step, and the energy
+   * account (heat's gain = plastic + reaction heat) is checked at the end.
+   * Mechanics without heat is refused: the reactors would not see its heat.
    * With steady heat it supplies the temperature-dependent source of the
    * Frank-Kamenetskii problem, and can search for the critical delta.
    * Ignition (temperature or heating rate above a threshold) stops the run
