@@ -15,6 +15,8 @@ namespace ember
   class HeatConduction;
   template <int dim>
   class MonolithicThermalChemistry;
+  template <int dim>
+  class Mechanics;
 
   /**
    * Arrhenius chemistry (zero-order, one-step or multi-step mechanisms) with
@@ -28,6 +30,11 @@ namespace ember
    *   strang      conduction dt/2, chemistry dt at every point, conduction dt/2;
    *   monolithic  one implicit ARKODE system for the temperature field and
    *               all reaction progress together.
+   * With mechanics too (mechanics, heat, chemistry), mechanics' plastic heat
+   * reaches the points through heat's field before chemistry steps; the
+   * monolithic integrator restarts from the field every step, and the energy
+   * account (heat's gain = plastic + reaction heat) is checked at the end.
+   * Mechanics without heat is refused: the reactors would not see its heat.
    * With steady heat it supplies the temperature-dependent source of the
    * Frank-Kamenetskii problem, and can search for the critical delta.
    * Ignition (temperature or heating rate above a threshold) stops the run
@@ -81,6 +88,10 @@ namespace ember
     /** Heat, when enabled (its clock is ours). */
     HeatConduction<dim> *heat = nullptr;
     std::unique_ptr<MonolithicThermalChemistry<dim>> monolithic;
+    /** Mechanics, when enabled: its plastic heat reaches us through heat's field. */
+    const Mechanics<dim> *mechanics = nullptr;
+    /** Reaction heat handed to heat's field (J, heat's measure; Strang). */
+    double chemical_heat = 0;
 
     /** One adiabatic point, no mesh (uniform initial temperature, no heat). */
     bool uniform = false;
@@ -105,6 +116,9 @@ namespace ember
 
     void
     gather_temperature();
+    /** With mechanics: peak temperature, and heat's gain against plastic plus reaction heat. */
+    void
+    write_coupled_energy_account(JsonValue &results) const;
     void
     scatter_increments();
     /** Peak of the ignition measure (T or heating rate) over all points, with its place. */
