@@ -10,6 +10,7 @@
 #include <ember/physics/chemistry/chemistry.h>
 #include <ember/physics/chemistry/frank_kamenetskii.h>
 #include <ember/physics/chemistry/monolithic_thermal_chemistry.h>
+#include <ember/physics/chemistry/transient_criticality_search.h>
 #include <ember/physics/heat/heat_conduction.h>
 #include <ember/physics/mechanics/mechanics.h>
 #include <ember/physics/registry.h>
@@ -174,15 +175,7 @@ namespace ember
     // The transient search is a study over whole runs (transient_criticality_search.cc);
     // its trials build this physics with Search = none.
     if (search == "steady")
-      {
-        const double low = scene.get_positive_double("Chemistry/Criticality/Lower");
-        if (!(scene.get_double("Chemistry/Criticality/Upper") > low))
-          scene.fail("Chemistry/Criticality/Upper", "must be above Chemistry/Criticality/Lower");
-        scene.get_positive_double("Chemistry/Criticality/Size");
-        scene.get_positive_double("Chemistry/Criticality/Relative tolerance");
-        if (!model.is_zero_order())
-          scene.fail("Chemistry/Model", "a criticality search needs zero-order kinetics (Frank-Kamenetskii)");
-      }
+      check_criticality_bracket(scene, model);
     if (search == "steady" && !(scene.get_double("Chemistry/Frank-Kamenetskii reference temperature") > 0))
       scene.fail("Chemistry/Frank-Kamenetskii reference temperature",
                  "a steady search needs the ambient temperature here: delta_c is defined for the "

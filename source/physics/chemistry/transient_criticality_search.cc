@@ -14,6 +14,18 @@
 
 namespace ember
 {
+  void
+  check_criticality_bracket(const Scene &scene, const ReactionModel &model)
+  {
+    const double low = scene.get_positive_double("Chemistry/Criticality/Lower");
+    if (!(scene.get_double("Chemistry/Criticality/Upper") > low))
+      scene.fail("Chemistry/Criticality/Upper", "must be above Chemistry/Criticality/Lower");
+    scene.get_positive_double("Chemistry/Criticality/Size");
+    scene.get_positive_double("Chemistry/Criticality/Relative tolerance");
+    if (!model.is_zero_order())
+      scene.fail("Chemistry/Model", "a criticality search needs zero-order kinetics (Frank-Kamenetskii)");
+  }
+
   namespace
   {
     /** What one trial at one bath temperature showed. */
@@ -37,18 +49,12 @@ namespace ember
         scene.fail("Chemistry/Criticality/Search",
                    "a transient search needs transient heat (enable heat with a time integration "
                    "other than steady)");
-      if (!model.is_zero_order())
-        scene.fail("Chemistry/Model", "a criticality search needs zero-order kinetics (Frank-Kamenetskii)");
       if (!(scene.get_nonnegative_double("Chemistry/Ignition temperature") > 0) &&
           !(scene.get_nonnegative_double("Chemistry/Ignition heating rate") > 0))
         scene.fail("Chemistry/Ignition temperature",
                    "a transient search tells runaway from no runaway by the ignition criterion: "
                    "set an ignition temperature or heating rate");
-      const double low = scene.get_positive_double("Chemistry/Criticality/Lower");
-      if (!(scene.get_double("Chemistry/Criticality/Upper") > low))
-        scene.fail("Chemistry/Criticality/Upper", "must be above Chemistry/Criticality/Lower");
-      scene.get_positive_double("Chemistry/Criticality/Size");
-      scene.get_positive_double("Chemistry/Criticality/Relative tolerance");
+      check_criticality_bracket(scene, model);
       scene.get_nonnegative_double("Chemistry/Criticality/Expected accuracy");
     }
 

@@ -7,6 +7,14 @@
 namespace ember
 {
   class Scene;
+  class ReactionModel;
+
+  /**
+   * The checks both criticality searches (steady and transient) make: a
+   * bracket Lower < Upper, a positive Size and tolerance, zero-order kinetics.
+   */
+  void
+  check_criticality_bracket(const Scene &scene, const ReactionModel &model);
 
   /**
    * The Frank-Kamenetskii critical bath temperature found the way an
