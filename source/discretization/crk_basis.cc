@@ -241,7 +241,8 @@ namespace ember
       {
         const dealii::Point<dim> x = values.quadrature_point(q);
         data.points[q]             = x;
-        data.JxW[q]                = values.JxW(q);
+        data.mesh_JxW[q]           = values.JxW(q);
+        data.JxW[q]                = values.JxW(q) * domain.measure_weight(x);
         for (unsigned int i = 0; i < n; ++i)
           {
             auto &nb   = neighbors[i];
@@ -313,9 +314,13 @@ namespace ember
     // (quadratic), z = (x - x_I) / a_I, the corrected gradient
     //   grad Psi_I + sum_k eta_Ik q_k phi_I
     // must satisfy, with this very quadrature,
-    //   int (grad~ Psi_I) p_l + int Psi_I grad p_l = int_boundary Psi_I p_l n.
-    const unsigned int m = kernel->order() == 1 ? 1 : 1 + dim;
-    n_vci_monomials      = m;
+    //   int (grad~ Psi_I) p_l + int Psi_I grad p_l = int_boundary Psi_I p_l n,
+    // with the body's measure (2 pi r dA on a body of revolution, where the
+    // radial identity gains int Psi_I p_l 2 pi dA: see below). The face
+    // weights 2 pi r drop the axis out of the boundary term by themselves.
+    const unsigned int m            = kernel->order() == 1 ? 1 : 1 + dim;
+    const bool         axisymmetric = domain.axisymmetric();
+    n_vci_monomials                 = m;
     const unsigned int        N = cloud->size();
     std::vector<double>       A(N * m * m, 0.0), R(N * m * dim, 0.0);
     ShapeData<dim>            data;
@@ -334,6 +339,10 @@ namespace ember
                 for (unsigned int k = 0; k < m; ++k)
                   q[k] = k == 0 ? 1.0 : offset[k - 1] / a;
                 const double w = data.JxW[p];
+                // On a body of revolution the identity is that of Psi p r:
+                // d(Psi p r)/dr = (dPsi/dr p + Psi dp/dr) r + Psi p, so the
+                // radial row gains int Psi p dA = int Psi p (w / 2 pi r) 2 pi.
+                const double hoop = axisymmetric ? w / data.points[p][0] : 0.0;
                 for (unsigned int l = 0; l < m; ++l)
                   {
                     for (unsigned int k = 0; k < m; ++k)
@@ -344,6 +353,7 @@ namespace ember
                         R[(I * m + l) * dim + j] -=
                           (data.gradients(i, p)[j] * q[l] + data.values(i, p) * dp) * w;
                       }
+                    R[(I * m + l) * dim] -= data.values(i, p) * q[l] * hoop;
                   }
               }
           for (const unsigned int f : cell->face_indices())

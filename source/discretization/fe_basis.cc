@@ -10,7 +10,8 @@ namespace ember
   FEBasis<dim>::FEBasis(const Domain<dim> &domain,
                         const unsigned int degree,
                         const unsigned int n_quadrature_points)
-    : fe(degree)
+    : domain(domain)
+    , fe(degree)
     , mapping(degree)
     , dofs(domain.triangulation())
     , quadrature(n_quadrature_points > 0 ? n_quadrature_points : degree + 1)
@@ -91,7 +92,8 @@ namespace ember
     for (unsigned int q = 0; q < n_points; ++q)
       {
         data.points[q] = values.quadrature_point(q);
-        data.JxW[q]    = values.JxW(q);
+        data.mesh_JxW[q] = values.JxW(q);
+        data.JxW[q]      = values.JxW(q) * domain.measure_weight(data.points[q]);
         for (unsigned int i = 0; i < n_dofs; ++i)
           {
             data.values(i, q)    = values.shape_value(i, q);

@@ -10,6 +10,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <sstream>
 
 namespace ember
 {
@@ -44,6 +46,13 @@ namespace ember
                       dealii::Patterns::Anything(),
                       "Names for boundary ids, as 'name=id' pairs separated by commas, e.g. "
                       "'left=0, right=1'. Boundary conditions may use the names, the ids, or all.");
+    prm.declare_entry("Coordinate system",
+                      "cartesian",
+                      dealii::Patterns::Selection("cartesian|axisymmetric"),
+                      "cartesian: the mesh is the body (a 2d mesh is a slab of unit thickness). "
+                      "axisymmetric (2d only): the mesh is the meridian half-plane of a body of "
+                      "revolution, x the radius r >= 0 and y the axis z; every volume and surface "
+                      "integral of every physics carries the weight 2 pi r.");
     prm.leave_subsection();
   }
 
@@ -101,6 +110,33 @@ namespace ember
     refinements = scene.get_integer("Geometry/Global refinement") + extra_refinements;
     tria.refine_global(refinements);
 
+    axisymmetric_body = scene.get("Geometry/Coordinate system") == "axisymmetric";
+    if (axisymmetric_body)
+      {
+        if (dim != 2)
+          scene.fail("Geometry/Coordinate system",
+                     "axisymmetric needs a 2d mesh (the meridian half-plane), this scene is " +
+                       std::to_string(dim) + "d");
+        // The radius is x: the mesh must not reach across the axis x = 0.
+        double min_x = std::numeric_limits<double>::max(), max_x = 0;
+        for (const auto &cell : tria.active_cell_iterators())
+          if (cell->is_locally_owned())
+            for (const unsigned int v : cell->vertex_indices())
+              {
+                min_x = std::min(min_x, cell->vertex(v)[0]);
+                max_x = std::max(max_x, std::abs(cell->vertex(v)[0]));
+              }
+        min_x = dealii::Utilities::MPI::min(min_x, mpi_communicator);
+        max_x = dealii::Utilities::MPI::max(max_x, mpi_communicator);
+        if (min_x < -1e-12 * max_x)
+          {
+            std::ostringstream message;
+            message << "axisymmetric: x is the radius, but the mesh reaches x = " << min_x
+                    << " < 0; put the axis at x = 0 and the body at x >= 0";
+            scene.fail("Geometry/Coordinate system", message.str());
+          }
+      }
+
     // Boundary ids present anywhere on the mesh (each rank sees only its part).
     std::vector<unsigned int> local_ids;
     for (const auto &face : tria.active_face_iterators())
@@ -110,6 +146,15 @@ namespace ember
       for (const unsigned int id : rank_ids)
         ids_on_mesh.insert(static_cast<dealii::types::boundary_id>(id));
     source += ", " + std::to_string(refinements) + " refinements";
+    if (axisymmetric_body)
+      source += ", axisymmetric (x = r, y = z)";
+  }
+
+  template <int dim>
+  bool
+  Domain<dim>::axisymmetric() const
+  {
+    return axisymmetric_body;
   }
 
   template <int dim>

@@ -32,8 +32,10 @@ namespace ember
     prm.declare_entry("Monitor points",
                       "",
                       dealii::Patterns::Anything(),
-                      "Points whose values go into time_series.csv, as coordinate lists separated "
-                      "by ';', e.g. '0.5, 0.5; 0.25, 0.75'.");
+                      "Points whose values go into time_series.csv and summary.json, as coordinate "
+                      "lists separated by ';', e.g. '0.5, 0.5; 0.25, 0.75' (reference coordinates "
+                      "for mechanics, which also reports the equivalent plastic strain eps_p there "
+                      "when the material is plastic).");
     prm.leave_subsection();
   }
 

@@ -41,6 +41,7 @@ def run(build, method, refinement, work):
         "final_length": results.get("final_length"),
         "mushroom_radius": results.get("mushroom_radius"),
         "max_plastic_strain": results.get("max_plastic_strain"),
+        "centre_plastic_strain": results.get("eps_p(p1)"),
         "energy_balance_error": results.get("max_energy_balance_error"),
         "substeps": results.get("mechanics_substeps"),
         "wall_seconds": wall,
@@ -67,9 +68,13 @@ def write_tables(rows):
         md.write(f"Published: final length {LENGTH_RANGE[0]*1e3:.1f}-{LENGTH_RANGE[1]*1e3:.1f} mm, "
                  f"mushroom radius {RADIUS_RANGE[0]*1e3:.1f}-{RADIUS_RANGE[1]*1e3:.1f} mm, "
                  f"peak plastic strain near {STRAIN_NEAR:g} (/work/shared/reference/README.md).\n\n")
+        md.write("eps_p centre is the equivalent plastic strain at the centre of the impact face (the "
+                 "quadrature point nearest to it), which converges; peak eps_p is the largest value in the "
+                 "body, on the rim of the impact face where the wall folds the free surface over: a "
+                 "singular point, so it grows with refinement.\n\n")
         md.write("| method | cells | status | final length (mm) | in range | mushroom radius (mm) | in range "
-                 "| peak eps_p | max energy error | sub-steps | wall (s) |\n")
-        md.write("|---|---|---|---|---|---|---|---|---|---|---|\n")
+                 "| eps_p centre | peak eps_p | max energy error | sub-steps | wall (s) |\n")
+        md.write("|---|---|---|---|---|---|---|---|---|---|---|---|\n")
         for row in rows:
             md.write("| " + " | ".join([
                 row["method"], str(row["cells"]), row["status"],
@@ -77,6 +82,7 @@ def write_tables(rows):
                 "yes" if within(row["final_length"], LENGTH_RANGE) else "no",
                 millimetres(row["mushroom_radius"]),
                 "yes" if within(row["mushroom_radius"], RADIUS_RANGE) else "no",
+                number(row.get("centre_plastic_strain"), "{:.2f}"),
                 number(row["max_plastic_strain"], "{:.2f}"),
                 number(row["energy_balance_error"], "{:.2e}"),
                 str(row["substeps"]), f"{row['wall_seconds']:.1f}"]) + " |\n")
@@ -88,11 +94,12 @@ def main():
     parser.add_argument("--refinements", default="1,2,3")
     parser.add_argument("--methods", default="fe,crk")
     parser.add_argument("--work", default="/tmp/ember_taylor_bar")
-    parser.add_argument("--tabulate", metavar="LOG",
-                        help="only write the tables from the JSON lines a previous run printed")
+    parser.add_argument("--tabulate", metavar="LOG", nargs="+",
+                        help="only write the tables from the JSON lines previous runs printed "
+                             "(e.g. one log per method, run side by side)")
     args = parser.parse_args()
     if args.tabulate:
-        write_tables([json.loads(line) for line in open(args.tabulate) if line.startswith("{")])
+        write_tables([json.loads(line) for log in args.tabulate for line in open(log) if line.startswith("{")])
         return 0
 
     rows = []

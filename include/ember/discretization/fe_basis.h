@@ -66,6 +66,7 @@ namespace ember
     dof_handler() const;
 
   private:
+    const Domain<dim> &        domain;
     dealii::FE_Q<dim>          fe;
     dealii::MappingQ<dim>      mapping;
     dealii::DoFHandler<dim>    dofs;

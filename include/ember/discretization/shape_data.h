@@ -23,7 +23,18 @@ namespace ember
   {
     std::vector<dealii::types::global_dof_index> dof_indices;
     std::vector<dealii::Point<dim>>              points;
-    std::vector<double>                          JxW;
+    /**
+     * Quadrature weight times the body's measure at each point: the mesh's
+     * dA (or dx, ds) times 2 pi r for an axisymmetric body (Domain::
+     * measure_weight), so that every integral is over the real body.
+     */
+    std::vector<double> JxW;
+    /**
+     * The mesh's own measure, without the 2 pi r of an axisymmetric body
+     * (equal to JxW otherwise): for terms that must not vanish on the axis,
+     * such as a penalty that holds u_r = 0 there.
+     */
+    std::vector<double> mesh_JxW;
     /** values(i, q) of local unknown i at point q. */
     dealii::Table<2, double> values;
     /** gradients(i, q). */
@@ -65,6 +76,7 @@ namespace ember
       dof_indices.resize(n_dofs);
       points.resize(n_points);
       JxW.resize(n_points);
+      mesh_JxW.resize(n_points);
       values.reinit(n_dofs, n_points);
       gradients.reinit(n_dofs, n_points);
       corrected_test_gradients.reinit(0, 0);

@@ -4,6 +4,7 @@
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/distributed/tria.h>
 
+#include <cmath>
 #include <map>
 #include <memory>
 #include <set>
@@ -69,6 +70,24 @@ namespace ember
     typename dealii::Triangulation<dim>::active_cell_iterator
     serial_twin(const typename dealii::Triangulation<dim>::active_cell_iterator &cell) const;
 
+    /**
+     * Whether the mesh is the meridian half-plane of a body of revolution
+     * (Geometry/Coordinate system = axisymmetric, 2d): x = r, y = z.
+     */
+    bool
+    axisymmetric() const;
+
+    /**
+     * The factor that turns the mesh's measure at @p x into the body's:
+     * 2 pi x[0] for an axisymmetric body, 1 otherwise. The bases fold it into
+     * ShapeData::JxW, so every weak form integrates over the real body.
+     */
+    double
+    measure_weight(const dealii::Point<dim> &x) const
+    {
+      return axisymmetric_body ? 2 * M_PI * x[0] : 1.0;
+    }
+
     /** The largest cell diameter (over all ranks). */
     double
     maximal_cell_diameter() const;
@@ -87,6 +106,7 @@ namespace ember
     std::string                                       generator_arguments;
     std::string                                       mesh_file; ///< the .msh read, if any
     unsigned int                                      refinements = 0;
+    bool                                              axisymmetric_body = false;
     mutable std::unique_ptr<dealii::Triangulation<dim>> serial;
     struct SerialIndex;
     mutable std::shared_ptr<SerialIndex> serial_index;

@@ -239,7 +239,8 @@ namespace ember
           for (unsigned int q = 0; q < quadrature.size(); ++q)
             {
               positions.push_back(fe_values.quadrature_point(q));
-              weights.push_back(fe_values.JxW(q));
+              weights.push_back(fe_values.JxW(q) *
+                                context.domain.measure_weight(fe_values.quadrature_point(q)));
             }
         }
     context.log << line.str() << "; adiabatic reactors at "

@@ -5,18 +5,6 @@
 
 namespace ember
 {
-  MechanicsGeometry
-  parse_mechanics_geometry(const std::string &name)
-  {
-    if (name == "plane strain")
-      return MechanicsGeometry::plane_strain;
-    if (name == "axisymmetric")
-      return MechanicsGeometry::axisymmetric;
-    if (name == "3d")
-      return MechanicsGeometry::three_dimensional;
-    throw InputError("unknown mechanics geometry '" + name + "'");
-  }
-
   template <int dim>
   dealii::Tensor<2, 3>
   embedded_deformation_gradient(const MechanicsGeometry       geometry,

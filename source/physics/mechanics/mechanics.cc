@@ -77,12 +77,6 @@ namespace ember
     using dealii::Patterns::Selection;
 
     prm.enter_subsection("Mechanics");
-    prm.declare_entry("Geometry",
-                      "plane strain",
-                      Selection("plane strain|axisymmetric|3d"),
-                      "How the mesh stands for the body: plane strain (2d, unit thickness), "
-                      "axisymmetric (2d, x = r, y = z, hoop stretch (R + u_r) / R, weights 2 pi R), "
-                      "or 3d.");
     prm.declare_entry("CFL safety factor",
                       "0.5",
                       Double(),
@@ -190,11 +184,11 @@ namespace ember
     : context(context)
   {
     const Scene &scene = context.scene;
-    geometry           = parse_mechanics_geometry(scene.get("Mechanics/Geometry"));
-    if ((geometry == MechanicsGeometry::three_dimensional) != (dim == 3))
-      scene.fail("Mechanics/Geometry",
-                 dim == 3 ? "a 3d scene needs Geometry = 3d" :
-                            "a 2d scene is plane strain or axisymmetric");
+    // The mesh says how it stands for the body (Geometry/Coordinate system):
+    // 3d as it is, a 2d mesh a plane-strain slab or a meridian half-plane.
+    geometry = dim == 3                       ? MechanicsGeometry::three_dimensional :
+               context.domain.axisymmetric() ? MechanicsGeometry::axisymmetric :
+                                               MechanicsGeometry::plane_strain;
     cfl_safety = scene.get_positive_double("Mechanics/CFL safety factor");
     if (cfl_safety > 1)
       scene.fail("Mechanics/CFL safety factor", "must not exceed 1 (central differences go unstable)");
@@ -373,7 +367,7 @@ namespace ember
     if (strong_boundaries)
       find_held_unknowns();
 
-    context.log << "  mechanics: " << basis->description() << ", " << scene.get("Mechanics/Geometry")
+    context.log << "  mechanics: " << basis->description() << ", " << geometry_name(geometry)
                 << ", material " << material->name()
                 << (use_mean_dilatation ? ", mean dilatation" : "")
                 << (strong_boundaries ? ", strong" : ", penalty") << " boundary conditions" << std::endl;
@@ -530,7 +524,7 @@ namespace ember
           local.assign(data.n_dofs(), 0.0);
           for (unsigned int q = 0; q < data.n_points(); ++q)
             {
-              const double W = data.JxW[q] * geometry_weight(geometry, data.points[q][0]);
+              const double W = data.JxW[q];
               for (unsigned int i = 0; i < data.n_dofs(); ++i)
                 local[i] += material->density() * data.values(i, q) * W;
             }
@@ -814,7 +808,7 @@ namespace ember
                 }
               const double R = data.points[q][0];
               F[q]           = embedded_deformation_gradient<dim>(geometry, grad_u, u_r, R);
-              W[q]           = data.JxW[q] * geometry_weight(geometry, R);
+              W[q]           = data.JxW[q];
               const double J = dealii::determinant(F[q]);
               if (!(J > 0) || !std::isfinite(J))
                 failure = "det F = " + std::to_string(J) + " at the point " + point_to_string(data.points[q]) +
@@ -930,19 +924,22 @@ namespace ember
               const int slot = face_slot[cell->active_cell_index() * n_faces + face];
               for (unsigned int q = 0; q < face_data.n_points(); ++q)
                 {
-                  const dealii::Point<dim> &X = face_data.points[q];
+                  const dealii::Point<dim> &X  = face_data.points[q];
+                  const double              ds = face_data.JxW[q];
                   // On the axis 2 pi R vanishes; a penalty there would hold
-                  // nothing, so it is weighted by a quarter cell instead.
-                  double R_weight = X[0];
-                  if (axisymmetric && penalized)
-                    R_weight = std::max(R_weight, 0.25 * h_cell);
-                  const double ds = face_data.JxW[q] * geometry_weight(geometry, R_weight);
+                  // nothing, so the penalty (only: the tractions keep the true
+                  // measure, or the patch test fails) is weighted by a quarter
+                  // cell instead.
+                  const double ds_penalty = axisymmetric && X[0] < 0.25 * h_cell ?
+                                              face_data.mesh_JxW[q] * 2 * M_PI * 0.25 * h_cell :
+                                              ds;
                   dealii::Tensor<1, dim> u_q;
                   for (unsigned int a = 0; a < face_data.n_dofs(); ++a)
                     for (unsigned int c = 0; c < dim; ++c)
                       u_q[c] += face_data.values(a, q) * u_local[c][local[a]];
 
-                  dealii::Tensor<1, dim> t;
+                  // t acts with the measure ds, t_penalty with ds_penalty.
+                  dealii::Tensor<1, dim> t, t_penalty;
                   if (tracted)
                     for (unsigned int c = 0; c < dim; ++c)
                       t[c] += traction[c]->value(X);
@@ -966,14 +963,20 @@ namespace ember
                         {
                           for (unsigned int c = 0; c < dim; ++c)
                             if (prescribed_component[c])
-                              t[c] += PN[c] - kappa * (u_q[c] - face_displacement[slot][q][c]);
+                              {
+                                t[c] += PN[c];
+                                t_penalty[c] -= kappa * (u_q[c] - face_displacement[slot][q][c]);
+                              }
                         }
                       else
-                        t += (PN * N - kappa * (u_q * N)) * N;
+                        {
+                          t += (PN * N) * N;
+                          t_penalty -= kappa * (u_q * N) * N;
+                        }
                     }
                   for (unsigned int a = 0; a < face_data.n_dofs(); ++a)
                     for (unsigned int c = 0; c < dim; ++c)
-                      b_local[c][local[a]] += t[c] * face_data.values(a, q) * ds;
+                      b_local[c][local[a]] += (t[c] * ds + t_penalty[c] * ds_penalty) * face_data.values(a, q);
                 }
             }
 
@@ -1247,9 +1250,16 @@ namespace ember
     std::vector<std::pair<std::string, double>> values;
     ShapeData<dim>                              data;
     last_output_time = time_now;
+    // Plastic models also report the equivalent plastic strain at each point:
+    // that of the nearest quadrature point of the cell around it. Unlike the
+    // peak over the body, which sits on the singular rim of a contact face
+    // and grows with refinement, a value at a fixed material point converges.
+    const unsigned int n_sv    = material->n_state_variables();
+    const bool         plastic = n_sv > 0;
     for (unsigned int p = 0; p < points.size(); ++p)
       {
         dealii::Tensor<1, dim> value;
+        double                 eps_p = 0;
         bool                   found = false;
         try
           {
@@ -1267,6 +1277,15 @@ namespace ember
                 for (unsigned int i = 0; i < data.n_dofs(); ++i)
                   for (unsigned int c = 0; c < dim; ++c)
                     value[c] += displacement[c](data.dof_indices[i]) * data.values(i, 0);
+                if (plastic)
+                  {
+                    basis->reinit(cell_and_point.first, data);
+                    unsigned int nearest = 0;
+                    for (unsigned int q = 1; q < data.n_points(); ++q)
+                      if (data.points[q].distance(points[p]) < data.points[nearest].distance(points[p]))
+                        nearest = q;
+                    eps_p = point_state.at(cell_and_point.first, nearest)[n_sv + plastic_strain];
+                  }
                 found = true;
               }
           }
@@ -1278,6 +1297,9 @@ namespace ember
         for (unsigned int c = 0; c < dim; ++c)
           values.emplace_back(std::string("u_") + component_names[c] + "(p" + std::to_string(p + 1) + ")",
                               dealii::Utilities::MPI::sum(rank == owner ? value[c] : 0.0, comm));
+        if (plastic)
+          values.emplace_back("eps_p(p" + std::to_string(p + 1) + ")",
+                              dealii::Utilities::MPI::sum(rank == owner ? eps_p : 0.0, comm));
       }
     values.emplace_back("kinetic_energy", energy.kinetic);
     values.emplace_back("stored_energy", energy.stored);

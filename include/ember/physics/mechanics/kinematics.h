@@ -14,7 +14,7 @@ namespace ember
    *
    *  - plane strain (2d): F_33 = 1, unit thickness;
    *  - axisymmetric (2d): x = r, y = z, F_33 = (R + u_r) / R, the hoop
-   *    stretch, and every volume or area integral carries the weight 2 pi R;
+   *    stretch (the 2 pi R of every integral is in ShapeData::JxW);
    *  - 3d: F as it is.
    */
   enum class MechanicsGeometry
@@ -24,15 +24,13 @@ namespace ember
     three_dimensional
   };
 
-  /** "plane strain", "axisymmetric" or "3d". */
-  MechanicsGeometry
-  parse_mechanics_geometry(const std::string &name);
-
-  /** The weight of a point at reference radius @p R (2 pi R or 1). */
-  inline double
-  geometry_weight(const MechanicsGeometry geometry, const double R)
+  /** "plane strain", "axisymmetric" or "3d", for the log. */
+  inline const char *
+  geometry_name(const MechanicsGeometry geometry)
   {
-    return geometry == MechanicsGeometry::axisymmetric ? 2 * M_PI * R : 1.0;
+    return geometry == MechanicsGeometry::plane_strain ? "plane strain" :
+           geometry == MechanicsGeometry::axisymmetric ? "axisymmetric" :
+                                                         "3d";
   }
 
   /**
