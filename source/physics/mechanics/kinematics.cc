@@ -1,4 +1,5 @@
-#include <ember/base/input_error.h>
+#include <deal.II/base/symmetric_tensor.h>
+
 #include <ember/physics/mechanics/kinematics.h>
 
 #include <cmath>
@@ -22,6 +23,39 @@ namespace ember
       F[2][2] = 1 + u_r / R;
     return F;
   }
+
+  template <int dim>
+  double
+  smallest_principal_stretch(const dealii::Tensor<2, 3> &F)
+  {
+    dealii::SymmetricTensor<2, dim> C;
+    for (unsigned int i = 0; i < dim; ++i)
+      for (unsigned int j = i; j < dim; ++j)
+        for (unsigned int k = 0; k < dim; ++k)
+          C[i][j] += F[k][i] * F[k][j];
+    double smallest;
+    if constexpr (dim == 2)
+      {
+        // lambda = mean -+ radius of Mohr's circle: no cancellation in tr^2 - 4 det.
+        const double mean   = 0.5 * (C[0][0] + C[1][1]);
+        const double half   = 0.5 * (C[0][0] - C[1][1]);
+        const double radius = std::sqrt(half * half + C[0][1] * C[0][1]);
+        smallest            = mean - radius;
+      }
+    else
+      {
+        const auto pairs = dealii::eigenvectors(C, dealii::SymmetricTensorEigenvectorMethod::jacobi);
+        smallest         = pairs[dim - 1].first;
+        for (const auto &pair : pairs)
+          smallest = std::min(smallest, pair.first);
+      }
+    return std::sqrt(std::max(smallest, 0.0));
+  }
+
+  template double
+  smallest_principal_stretch<2>(const dealii::Tensor<2, 3> &);
+  template double
+  smallest_principal_stretch<3>(const dealii::Tensor<2, 3> &);
 
   std::vector<dealii::Tensor<2, 3>>
   MeanDilatation::modified_gradients(const std::vector<dealii::Tensor<2, 3>> &F,

@@ -32,6 +32,9 @@ namespace ember
       plastic_strain,               ///< equivalent plastic strain
       point_temperature,            ///< K, what the material sees
       dissipated_at_exchange,       ///< J/m^3, the dissipated energy density when heat last took its share
+      viscous_energy_density,       ///< J/m^3, work of the bulk viscosity (part of the dissipated energy)
+      viscous_at_exchange,          ///< J/m^3, ... when heat last took it
+      previous_cell_volume_ratio,   ///< the cell's mean J at the last force evaluation
       n_point_extras
     };
 
@@ -109,6 +112,20 @@ namespace ember
                       Bool(),
                       "Evaluate the material at the F-bar gradient (J replaced by its cell average), "
                       "which keeps nearly incompressible plastic flow from locking.");
+    prm.declare_entry("Bulk viscosity quadratic",
+                      "1.5",
+                      Double(0),
+                      "C2 of the artificial bulk viscosity q = rho l (C2^2 l e^2 - C1 c e), applied "
+                      "where a cell is compressed (e = d ln J / dt < 0; l the cell's current "
+                      "length, c its wave speed). It spreads a shock over a few cells instead of "
+                      "letting it ring (von Neumann & Richtmyer, J. Appl. Phys. 21 (1950) 232; "
+                      "Wilkins, J. Comput. Phys. 36 (1980) 281). Its work is dissipated and all of "
+                      "it becomes heat (the shock's entropy). Both coefficients 0: no viscosity.");
+    prm.declare_entry("Bulk viscosity linear",
+                      "0.06",
+                      Double(0),
+                      "C1 of the artificial bulk viscosity (see Bulk viscosity quadratic): the "
+                      "linear term damps the ringing behind weak shocks.");
     prm.declare_entry("Boundary method",
                       "automatic",
                       Selection("automatic|strong|penalty"),
@@ -193,6 +210,8 @@ namespace ember
     if (cfl_safety > 1)
       scene.fail("Mechanics/CFL safety factor", "must not exceed 1 (central differences go unstable)");
     penalty_factor      = scene.get_positive_double("Mechanics/Penalty factor");
+    viscosity_quadratic = scene.get_nonnegative_double("Mechanics/Bulk viscosity quadratic");
+    viscosity_linear    = scene.get_nonnegative_double("Mechanics/Bulk viscosity linear");
     temperature         = scene.get_positive_double("Mechanics/Temperature");
     plastic_work_to_heat = scene.get_nonnegative_double("Mechanics/Plastic work to heat");
     specific_heat        = scene.get_positive_double("Mechanics/Specific heat");
@@ -421,22 +440,27 @@ namespace ember
     const double               rho_c = heat->density_value() * heat->specific_heat_value();
     QuadraturePointState       increments;
     increments.reinit(context.domain.triangulation(), basis->cell_quadrature().size(), 1);
-    double heat_now = 0;
+    double heat_now = 0, viscous_now = 0;
     for (const auto &cell : context.domain.triangulation().active_cell_iterators())
       if (cell->is_locally_owned())
         {
           const ShapeData<dim> &data = cell_shape(cell);
           for (unsigned int q = 0; q < data.n_points(); ++q)
             {
-              double *     state = point_state.at(cell, q);
-              const double q_v   = plastic_work_to_heat *
-                                 (state[n_sv + dissipated_energy_density] - state[n_sv + dissipated_at_exchange]);
+              double *     state   = point_state.at(cell, q);
+              const double viscous = state[n_sv + viscous_energy_density] - state[n_sv + viscous_at_exchange];
+              const double plastic = state[n_sv + dissipated_energy_density] -
+                                     state[n_sv + dissipated_at_exchange] - viscous;
+              const double q_v     = plastic_work_to_heat * plastic + viscous;
               state[n_sv + dissipated_at_exchange] = state[n_sv + dissipated_energy_density];
+              state[n_sv + viscous_at_exchange]    = state[n_sv + viscous_energy_density];
               increments.at(cell, q)[0]             = q_v / rho_c;
               heat_now += q_v * data.JxW[q];
+              viscous_now += viscous * data.JxW[q];
             }
         }
     plastic_heat += dealii::Utilities::MPI::sum(heat_now, context.domain.communicator());
+    viscous_heat += dealii::Utilities::MPI::sum(viscous_now, context.domain.communicator());
     heat->add_temperature_increment(increments, 0);
     read_heat_temperature();
   }
@@ -688,6 +712,7 @@ namespace ember
         for (unsigned int e = 0; e < n_point_extras; ++e)
           state[material->n_state_variables() + e] = 0;
         state[material->n_state_variables() + point_temperature] = temperature;
+        state[material->n_state_variables() + previous_cell_volume_ratio] = 1;
       }
 
     // The CRK penalty pulls boundary points towards the displacement the
@@ -714,6 +739,7 @@ namespace ember
         heat->initialize(start_time);
         initial_heat_content = heat_content();
         plastic_heat         = 0;
+        viscous_heat         = 0;
         ShapeData<dim>      data;
         std::vector<double> T;
         for (const auto &cell : context.domain.triangulation().active_cell_iterators())
@@ -743,6 +769,64 @@ namespace ember
       for (unsigned int k = 0; k < owned_indices.size(); ++k)
         e += 0.5 * lumped_mass[k] * v[c][k] * v[c][k];
     return dealii::Utilities::MPI::sum(e, context.domain.communicator());
+  }
+
+  template <int dim>
+  void
+  Mechanics<dim>::add_bulk_viscosity(const typename dealii::Triangulation<dim>::active_cell_iterator &cell,
+                                     const std::vector<dealii::Tensor<2, 3>> &                       F,
+                                     const std::vector<double> &                                     W,
+                                     const double                                                    length,
+                                     const double                                                    wave_speed,
+                                     const double                                                    dt,
+                                     std::vector<dealii::Tensor<2, 3>> &                             P,
+                                     double &                                                        dissipated,
+                                     double &                                                        step,
+                                     dealii::Point<dim> &                                            step_place)
+  {
+    // One viscous pressure for the whole cell, from the rate of its mean
+    // volume ratio: sum_q W_q q dJ_q is then exactly q d(sum_q W_q J_q), so
+    // the work the viscous stress does is the dissipation booked below.
+    const unsigned int n_sv = material->n_state_variables();
+    const unsigned int nq   = F.size();
+    double             volume = 0, J_mean = 0;
+    for (unsigned int q = 0; q < nq; ++q)
+      {
+        J_mean += W[q] * dealii::determinant(F[q]);
+        volume += W[q];
+      }
+    J_mean /= volume;
+    double *const first     = point_state.at(cell, 0);
+    const double  J_before  = first[n_sv + previous_cell_volume_ratio];
+    const double  rate      = dt > 0 ? std::log(J_mean / J_before) / dt : 0.0;
+    for (unsigned int q = 0; q < nq; ++q)
+      point_state.at(cell, q)[n_sv + previous_cell_volume_ratio] = J_mean;
+    if (!(rate < 0) || (viscosity_quadratic == 0 && viscosity_linear == 0))
+      return;
+
+    const double rho = material->density() / J_mean;
+    const double Q   = viscosity_quadratic * viscosity_quadratic * length * -rate + viscosity_linear * wave_speed;
+    const double q_v = rho * length * Q * -rate; // rho l (C2^2 l e^2 - C1 c e)
+    for (unsigned int q = 0; q < nq; ++q)
+      {
+        // sigma_v = -q I, so P_v = J sigma_v F^-T = -q J F^-T.
+        const double J = dealii::determinant(F[q]);
+        P[q] -= q_v * J * dealii::transpose(dealii::invert(F[q]));
+        double *state      = point_state.at(cell, q);
+        const double work  = -q_v * J * rate * dt; // >= 0 per reference volume
+        state[n_sv + viscous_energy_density] += work;
+        state[n_sv + dissipated_energy_density] += work;
+        dissipated += W[q] * work;
+        if (heat == nullptr)
+          state[n_sv + point_temperature] += work / (material->density() * specific_heat);
+      }
+    // The viscosity shortens the stable step: dt <= l / (Q + sqrt(Q^2 + c^2)).
+    const double step_here = length / (Q + std::sqrt(Q * Q + wave_speed * wave_speed));
+    if (step_here < step)
+      {
+        step       = step_here;
+        step_place = cell->center();
+      }
   }
 
   template <int dim>
@@ -820,6 +904,8 @@ namespace ember
 
           P.resize(nq);
           const double h_cell = cell->minimum_vertex_distance();
+          // The cell's current length and fastest wave, for the bulk viscosity.
+          double cell_stretch = std::numeric_limits<double>::max(), cell_wave_speed = 0;
           for (unsigned int q = 0; q < nq; ++q)
             {
               double *         state = point_state.at(cell, q);
@@ -853,24 +939,22 @@ namespace ember
 
               // The current length of the cell in its most compressed
               // in-plane direction: h0 times the smallest principal stretch.
-              dealii::SymmetricTensor<2, dim> C;
-              for (unsigned int i = 0; i < dim; ++i)
-                for (unsigned int j = i; j < dim; ++j)
-                  for (unsigned int k = 0; k < dim; ++k)
-                    C[i][j] += F[q][k][i] * F[q][k][j];
-              const auto   lambda = dealii::eigenvalues(C);
-              const double stretch = std::sqrt(std::max(*std::min_element(lambda.begin(), lambda.end()), 0.0));
+              const double stretch   = smallest_principal_stretch<dim>(F[q]);
               const double step_here = h_cell * stretch / response.wave_speed;
               if (step_here < step)
                 {
                   step       = step_here;
                   step_place = data.points[q];
                 }
+              cell_stretch    = std::min(cell_stretch, stretch);
+              cell_wave_speed = std::max(cell_wave_speed, response.wave_speed);
             }
           if (!failure.empty())
             continue;
           if (use_mean_dilatation)
             MeanDilatation::effective_stresses(F, F_material, W, m, P);
+          add_bulk_viscosity(cell, F, W, h_cell * cell_stretch, cell_wave_speed, dt, P, dissipated, step,
+                             step_place);
 
           // Internal force f_int,cI = int P_eff : Grad w_cI (with the hoop
           // term P_33 N_I / R of an axisymmetric radial test function).
@@ -1010,6 +1094,8 @@ namespace ember
       }
 
     energy.stored           = dealii::Utilities::MPI::sum(stored, comm);
+    // (dissipated includes the viscous work: add_bulk_viscosity adds it to
+    // each point's dissipated energy density before the sum above.)
     energy.dissipated       = dealii::Utilities::MPI::sum(dissipated, comm);
     max_plastic_strain      = std::max(max_plastic_strain, dealii::Utilities::MPI::max(plastic, comm));
     max_contact_penetration = std::max(max_contact_penetration, dealii::Utilities::MPI::max(penetration, comm));
@@ -1333,11 +1419,26 @@ namespace ember
         T_max = std::max(T_max, point_state.point(p)[n_sv + point_temperature]);
       results["max_point_temperature"] = dealii::Utilities::MPI::max(T_max, context.domain.communicator());
     }
+    {
+      // The part of the dissipated energy that the bulk viscosity did.
+      const unsigned int n_sv    = material->n_state_variables();
+      double             viscous = 0;
+      for (const auto &cell : context.domain.triangulation().active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            const ShapeData<dim> &data = cell_shape(cell);
+            for (unsigned int q = 0; q < data.n_points(); ++q)
+              viscous += data.JxW[q] * point_state.at(cell, q)[n_sv + viscous_energy_density];
+          }
+      results["viscous_dissipation"] = dealii::Utilities::MPI::sum(viscous, context.domain.communicator());
+    }
     if (heat != nullptr)
       {
         // What heat's field gained against what it was given: the projection
         // of point increments must conserve energy (insulated bodies).
+        // plastic_heat is all of it: the plastic share and the viscous work.
         results["plastic_heat"]               = plastic_heat;
+        results["viscous_heat"]               = viscous_heat;
         results["heat_content_gain"]          = heat_content() - initial_heat_content;
       }
     if (!contact_ids.empty())

@@ -46,6 +46,17 @@ namespace ember
                                 double                         R);
 
   /**
+   * The smallest in-plane principal stretch of @p F: the square root of the
+   * smallest eigenvalue of the dim x dim block of C = F^T F. Computed in a
+   * form that stays real when C is (nearly) isotropic, where
+   * dealii::eigenvalues' characteristic-polynomial discriminant can come out
+   * negative by round-off and give NaN.
+   */
+  template <int dim>
+  double
+  smallest_principal_stretch(const dealii::Tensor<2, 3> &F);
+
+  /**
    * The mean-dilatation (F-bar) treatment of volumetric locking over one cell
    * (de Souza Neto, Peric, Dutko & Owen, Int. J. Solids Struct. 33 (1996)
    * 3277, with the volume average of J in place of its centre value, the

@@ -89,6 +89,9 @@ namespace ember
     MechanicsGeometry              geometry;
     double                         cfl_safety;
     double                         penalty_factor;
+    /** Coefficients C2 (quadratic) and C1 (linear) of the artificial bulk viscosity. */
+    double                         viscosity_quadratic;
+    double                         viscosity_linear;
     double                         temperature;
     bool                           use_mean_dilatation;
     double                         energy_error_limit;
@@ -101,6 +104,8 @@ namespace ember
     /** int rho c T dV of heat's field at the start, and the plastic heat handed over since. */
     double                         initial_heat_content = 0;
     double                         plastic_heat         = 0;
+    /** ... of which the work of the bulk viscosity (all of it becomes heat). */
+    double                         viscous_heat         = 0;
     double                         minimum_step_fraction;
     double                         initial_stable_step = 0;
     unsigned int                   verified_component;
@@ -194,6 +199,24 @@ namespace ember
      */
     void
     compute_forces(double t, double dt);
+
+    /**
+     * Add the artificial bulk viscosity of one cell to its points' stresses
+     * @p P, book its work as dissipated energy (and, without heat, as point
+     * heat) and shorten the stable @p step; @p length and @p wave_speed are
+     * the cell's current length and fastest wave.
+     */
+    void
+    add_bulk_viscosity(const typename dealii::Triangulation<dim>::active_cell_iterator &cell,
+                       const std::vector<dealii::Tensor<2, 3>> &                       F,
+                       const std::vector<double> &                                     W,
+                       double                                                          length,
+                       double                                                          wave_speed,
+                       double                                                          dt,
+                       std::vector<dealii::Tensor<2, 3>> &                             P,
+                       double &                                                        dissipated,
+                       double &                                                        step,
+                       dealii::Point<dim> &                                            step_place);
     /** One velocity-Verlet step from time_now over @p dt. */
     void
     substep(double dt);
