@@ -21,11 +21,14 @@ RADIUS_RANGE = (7.0e-3, 7.2e-3)
 STRAIN_NEAR = 3.0
 
 
-def run(build, method, refinement, work):
+def run(build, method, refinement, work, extra):
     out = os.path.join(work, f"{method}_r{refinement}")
     command = [os.environ.get("EMBER", os.path.join(build, "ember")), "--deterministic", "--output-dir", out,
                "--set", f"Discretization/Method={method}",
-               "--set", f"Geometry/Global refinement={refinement}", SCENE]
+               "--set", f"Geometry/Global refinement={refinement}"]
+    for setting in extra:
+        command += ["--set", setting]
+    command.append(SCENE)
     start = time.time()
     done = subprocess.run(command, capture_output=True, text=True)
     wall = time.time() - start
@@ -94,6 +97,9 @@ def main():
     parser.add_argument("--refinements", default="1,2,3")
     parser.add_argument("--methods", default="fe,crk")
     parser.add_argument("--work", default="/tmp/ember_taylor_bar")
+    parser.add_argument("--set", action="append", default=[], metavar="PATH=VALUE",
+                        help="extra scene settings, e.g. --set Output/Formats=vtu to keep the "
+                             "fields for plot_shape.py")
     parser.add_argument("--tabulate", metavar="LOG", nargs="+",
                         help="only write the tables from the JSON lines previous runs printed "
                              "(e.g. one log per method, run side by side)")
@@ -105,7 +111,7 @@ def main():
     rows = []
     for method in args.methods.split(","):
         for r in [int(x) for x in args.refinements.split(",")]:
-            row = run(args.build, method, r, args.work)
+            row = run(args.build, method, r, args.work, args.set)
             rows.append(row)
             print(json.dumps(row), flush=True)
             write_tables(rows)
