@@ -5,6 +5,7 @@ equivalent plastic strain, against the published ranges quoted in
 /work/shared/reference/README.md. Writes results.md and results.json."""
 
 import argparse
+import csv
 import json
 import os
 import subprocess
@@ -45,10 +46,23 @@ def run(build, method, refinement, work, extra):
         "mushroom_radius": results.get("mushroom_radius"),
         "max_plastic_strain": results.get("max_plastic_strain"),
         "centre_plastic_strain": results.get("eps_p(p1)"),
+        "half_radius_plastic_strain": results.get("eps_p(p2)"),
+        "centre_lift_off": centre_lift_off(out),
         "energy_balance_error": results.get("max_energy_balance_error"),
         "substeps": results.get("mechanics_substeps"),
         "wall_seconds": wall,
     }
+
+
+def centre_lift_off(out):
+    """The largest height of the impact face's centre above the wall (m), from
+    time_series.csv (u_y(p1), p1 = (0, 0) on the wall plane y = 0)."""
+    path = os.path.join(out, "time_series.csv")
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    return max((float(row["u_y(p1)"]) for row in rows if row.get("u_y(p1)")), default=None)
 
 
 def millimetres(x):
@@ -72,12 +86,15 @@ def write_tables(rows):
                  f"mushroom radius {RADIUS_RANGE[0]*1e3:.1f}-{RADIUS_RANGE[1]*1e3:.1f} mm, "
                  f"peak plastic strain near {STRAIN_NEAR:g} (/work/shared/reference/README.md).\n\n")
         md.write("eps_p centre is the equivalent plastic strain at the centre of the impact face (the "
-                 "quadrature point nearest to it), which converges; peak eps_p is the largest value in the "
-                 "body, on the rim of the impact face where the wall folds the free surface over: a "
-                 "singular point, so it grows with refinement.\n\n")
+                 "quadrature point nearest to it), where the peak of the body is; it grows with "
+                 "refinement. ")
+        md.write("eps_p at r = R0/2 is that of the impact face half the initial radius out (1.6 mm), "
+                 "which converges. Lift-off is the largest height the face centre reaches above the "
+                 "wall (it leaves the wall a few microseconds after impact and comes back).\n\n")
         md.write("| method | cells | status | final length (mm) | in range | mushroom radius (mm) | in range "
-                 "| eps_p centre | peak eps_p | max energy error | sub-steps | wall (s) |\n")
-        md.write("|---|---|---|---|---|---|---|---|---|---|---|---|\n")
+                 "| eps_p centre (= peak) | eps_p at r = R0/2 | centre lift-off (mm) | max energy error "
+                 "| sub-steps | wall (s) |\n")
+        md.write("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
         for row in rows:
             md.write("| " + " | ".join([
                 row["method"], str(row["cells"]), row["status"],
@@ -85,8 +102,11 @@ def write_tables(rows):
                 "yes" if within(row["final_length"], LENGTH_RANGE) else "no",
                 millimetres(row["mushroom_radius"]),
                 "yes" if within(row["mushroom_radius"], RADIUS_RANGE) else "no",
-                number(row.get("centre_plastic_strain"), "{:.2f}"),
-                number(row["max_plastic_strain"], "{:.2f}"),
+                number(row.get("centre_plastic_strain"), "{:.2f}") +
+                ("" if row.get("centre_plastic_strain") == row["max_plastic_strain"]
+                 else f" (peak {number(row['max_plastic_strain'], '{:.2f}')})"),
+                number(row.get("half_radius_plastic_strain"), "{:.2f}"),
+                millimetres(row.get("centre_lift_off")),
                 number(row["energy_balance_error"], "{:.2e}"),
                 str(row["substeps"]), f"{row['wall_seconds']:.1f}"]) + " |\n")
 
