@@ -785,8 +785,9 @@ namespace ember
                                      dealii::Point<dim> &                                            step_place)
   {
     // One viscous pressure for the whole cell, from the rate of its mean
-    // volume ratio: sum_q W_q q dJ_q is then exactly q d(sum_q W_q J_q), so
-    // the work the viscous stress does is the dissipation booked below.
+    // volume ratio: sum_q W_q q dJ_q is then q d(sum_q W_q J_q), so the work
+    // the viscous stress does is, to first order in the step, the
+    // dissipation booked below.
     const unsigned int n_sv = material->n_state_variables();
     const unsigned int nq   = F.size();
     double             volume = 0, J_mean = 0;
@@ -1337,9 +1338,9 @@ namespace ember
     ShapeData<dim>                              data;
     last_output_time = time_now;
     // Plastic models also report the equivalent plastic strain at each point:
-    // that of the nearest quadrature point of the cell around it. Unlike the
-    // peak over the body, which sits on the singular rim of a contact face
-    // and grows with refinement, a value at a fixed material point converges.
+    // that of the nearest quadrature point of the cell around it. The peak
+    // over the body may sit where the solution is not smooth; a fixed
+    // material point can be followed under refinement.
     const unsigned int n_sv    = material->n_state_variables();
     const bool         plastic = n_sv > 0;
     for (unsigned int p = 0; p < points.size(); ++p)
