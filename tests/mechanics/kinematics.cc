@@ -1,0 +1,134 @@
+// Kinematics of the mechanics solver: the smallest in-plane principal stretch
+// that sets the CFL length (against closed forms, and where
+// dealii::eigenvalues' discriminant goes negative by round-off), the
+// embedded deformation gradient of plane strain and axisymmetry, and the
+// mean-dilatation stresses of a homogeneous deformation.
+
+#include <deal.II/base/symmetric_tensor.h>
+
+#include <ember/physics/mechanics/kinematics.h>
+
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <vector>
+
+using namespace ember;
+using dealii::Tensor;
+
+namespace
+{
+  std::ostream &out        = std::cout;
+  bool          all_passed = true;
+
+  void
+  check(const bool passed, const std::string &what)
+  {
+    out << (passed ? "passed: " : "FAILED: ") << what << std::endl;
+    all_passed = all_passed && passed;
+  }
+
+  Tensor<2, 3>
+  identity()
+  {
+    Tensor<2, 3> F;
+    for (unsigned int i = 0; i < 3; ++i)
+      F[i][i] = 1;
+    return F;
+  }
+
+  /** R(theta) U with U = diag(a, b, c): principal stretches a, b, c. */
+  Tensor<2, 3>
+  rotated_stretch(const double theta, const double a, const double b, const double c)
+  {
+    Tensor<2, 3> R = identity(), U;
+    R[0][0] = R[1][1] = std::cos(theta);
+    R[0][1]           = -std::sin(theta);
+    R[1][0]           = std::sin(theta);
+    U[0][0]           = a;
+    U[1][1]           = b;
+    U[2][2]           = c;
+    return R * U;
+  }
+} // namespace
+
+int
+main()
+{
+  out << std::setprecision(6);
+
+  // Closed forms: the stretches of R U are those of U.
+  const double s2 = smallest_principal_stretch<2>(rotated_stretch(0.7, 1.3, 0.6, 2.0));
+  check(std::abs(s2 - 0.6) < 1e-14, "2d: smallest stretch of R diag(1.3, 0.6) is 0.6");
+  const double s3 = smallest_principal_stretch<3>(rotated_stretch(0.7, 1.3, 0.9, 0.4));
+  check(std::abs(s3 - 0.4) < 1e-12, "3d: smallest stretch of R diag(1.3, 0.9, 0.4) is 0.4");
+
+  // Nearly undeformed points, F = I + G with |G| from 1e-8 down to 1e-16 (the
+  // material ahead of a wave): C = F^T F is nearly isotropic, and
+  // dealii::eigenvalues' discriminant tr^2 - 4 det, the difference of two
+  // numbers near 4, can come out negative by round-off.
+  unsigned int nan_from_deal_ii = 0, wrong_here = 0;
+  for (int k = 0; k < 4000; ++k)
+    {
+      const double scale = std::pow(10.0, -8.0 - 8.0 * (k % 97) / 96.0);
+      Tensor<2, 3> F     = identity();
+      F[0][0] += scale * std::sin(1.0 + k);
+      F[0][1] += scale * std::sin(2.0 + 3.0 * k);
+      F[1][0] += scale * std::sin(3.0 + 5.0 * k);
+      F[1][1] += scale * std::sin(4.0 + 7.0 * k);
+      dealii::SymmetricTensor<2, 2> C;
+      for (unsigned int i = 0; i < 2; ++i)
+        for (unsigned int j = i; j < 2; ++j)
+          for (unsigned int m = 0; m < 2; ++m)
+            C[i][j] += F[m][i] * F[m][j];
+      const auto lambda = dealii::eigenvalues(C);
+      if (!std::isfinite(lambda[1]))
+        ++nan_from_deal_ii;
+      // Reference: the smaller singular value of the 2x2 block, from
+      // sigma_min = |det| / sigma_max with sigma_max^2 the larger root,
+      // in the cancellation-free form.
+      const double a = F[0][0], b = F[0][1], c = F[1][0], d = F[1][1];
+      const double p = 0.5 * (a * a + b * b + c * c + d * d);
+      const double q = std::sqrt(0.25 * std::pow((a - d) * (a + d) + (c - b) * (c + b), 2) + std::pow(a * b + c * d, 2));
+      const double exact = std::abs(a * d - b * c) / std::sqrt(p + q);
+      const double s     = smallest_principal_stretch<2>(F);
+      if (!(std::abs(s - exact) < 1e-12))
+        ++wrong_here;
+    }
+  check(nan_from_deal_ii > 0,
+        "nearly undeformed F, 4000 cases: dealii::eigenvalues gives NaN in some (the round-off the helper guards against)");
+  check(wrong_here == 0, "  smallest_principal_stretch is finite and equals the smaller stretch to 1e-12 in all");
+
+  // Embedded gradients: plane strain keeps F_33 = 1, axisymmetry gives the hoop stretch.
+  Tensor<2, 2> grad_u;
+  grad_u[0][0] = 0.1;
+  grad_u[0][1] = 0.2;
+  grad_u[1][1] = -0.05;
+  const auto F_plane = embedded_deformation_gradient<2>(MechanicsGeometry::plane_strain, grad_u, 0.3, 2.0);
+  check(F_plane[2][2] == 1 && F_plane[0][1] == 0.2 && F_plane[1][1] == 0.95, "plane strain: F = I + grad u, F_33 = 1");
+  const auto F_axi = embedded_deformation_gradient<2>(MechanicsGeometry::axisymmetric, grad_u, 0.3, 2.0);
+  check(std::abs(F_axi[2][2] - 1.15) < 1e-15, "axisymmetric: F_33 = (R + u_r) / R = 1.15");
+
+  // Mean dilatation of a homogeneous deformation: Fbar = F and P_eff = P.
+  const Tensor<2, 3>              F = rotated_stretch(0.3, 1.1, 0.8, 1.05);
+  const std::vector<Tensor<2, 3>> Fs(4, F);
+  const std::vector<double>       W{0.1, 0.2, 0.3, 0.4};
+  const auto                      F_bar = MeanDilatation::modified_gradients(Fs, W, 3);
+  double                          worst = 0;
+  for (const auto &Fb : F_bar)
+    worst = std::max(worst, (Fb - F).norm());
+  check(worst < 1e-14, "mean dilatation: a homogeneous F is its own F-bar");
+  Tensor<2, 3> P0;
+  for (unsigned int i = 0; i < 3; ++i)
+    for (unsigned int j = 0; j < 3; ++j)
+      P0[i][j] = 1.0 + i - 0.5 * j;
+  std::vector<Tensor<2, 3>> P(4, P0);
+  MeanDilatation::effective_stresses(Fs, F_bar, W, 3, P);
+  worst = 0;
+  for (const auto &Pq : P)
+    worst = std::max(worst, (Pq - P0).norm());
+  check(worst < 1e-13, "mean dilatation: homogeneous P_eff = P");
+
+  out << (all_passed ? "all passed" : "SOME FAILED") << std::endl;
+  return all_passed ? 0 : 1;
+}
