@@ -74,7 +74,7 @@ namespace ember
     void
     write_results(JsonValue &results) const override;
 
-    /** The plastic heat handed to heat's field so far (J; planar measure, as heat's). */
+    /** The heat mechanics handed to heat's field so far (J): the plastic share and all the viscous work. */
     double
     plastic_heat_given_to_heat() const;
     /** int rho c (T - T0) dV of heat's field (J; 0 without heat). */
