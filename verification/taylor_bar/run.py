@@ -22,7 +22,7 @@ RADIUS_RANGE = (7.0e-3, 7.2e-3)
 STRAIN_NEAR = 3.0
 
 
-def run(build, method, refinement, work, extra):
+def run(build, method, refinement, work, extra, variant):
     out = os.path.join(work, f"{method}_r{refinement}")
     command = [os.environ.get("EMBER", os.path.join(build, "ember")), "--deterministic", "--output-dir", out,
                "--set", f"Discretization/Method={method}",
@@ -37,6 +37,7 @@ def run(build, method, refinement, work, extra):
     summary = json.load(open(summary_file)) if os.path.exists(summary_file) else {}
     results = summary.get("results", {})
     return {
+        "variant": variant,
         "method": method,
         "refinement": refinement,
         "cells": 10 * 4 ** refinement,
@@ -91,13 +92,13 @@ def write_tables(rows):
         md.write("eps_p at r = R0/2 is that of the impact face half the initial radius out (1.6 mm), "
                  "which converges. Lift-off is the largest height the face centre reaches above the "
                  "wall (it leaves the wall a few microseconds after impact and comes back).\n\n")
-        md.write("| method | cells | status | final length (mm) | in range | mushroom radius (mm) | in range "
+        md.write("| face | method | cells | status | final length (mm) | in range | mushroom radius (mm) | in range "
                  "| eps_p centre (= peak) | eps_p at r = R0/2 | centre lift-off (mm) | max energy error "
                  "| sub-steps | wall (s) |\n")
-        md.write("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
+        md.write("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
         for row in rows:
             md.write("| " + " | ".join([
-                row["method"], str(row["cells"]), row["status"],
+                row.get("variant", "wall"), row["method"], str(row["cells"]), row["status"],
                 millimetres(row["final_length"]),
                 "yes" if within(row["final_length"], LENGTH_RANGE) else "no",
                 millimetres(row["mushroom_radius"]),
@@ -117,6 +118,9 @@ def main():
     parser.add_argument("--refinements", default="1,2,3")
     parser.add_argument("--methods", default="fe,crk")
     parser.add_argument("--work", default="/tmp/ember_taylor_bar")
+    parser.add_argument("--variant", default="wall",
+                        help="a label for the rows of this invocation, e.g. wall (the scene as it is) "
+                             "or held (the face held on the wall plane, --set'ing the boundaries)")
     parser.add_argument("--set", action="append", default=[], metavar="PATH=VALUE",
                         help="extra scene settings, e.g. --set Output/Formats=vtu to keep the "
                              "fields for plot_shape.py")
@@ -131,7 +135,7 @@ def main():
     rows = []
     for method in args.methods.split(","):
         for r in [int(x) for x in args.refinements.split(",")]:
-            row = run(args.build, method, r, args.work, args.set)
+            row = run(args.build, method, r, args.work, args.set, args.variant)
             rows.append(row)
             print(json.dumps(row), flush=True)
             write_tables(rows)

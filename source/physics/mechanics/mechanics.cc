@@ -172,6 +172,13 @@ namespace ember
                       "",
                       Anything(),
                       "Boundaries that may touch the rigid wall (frictionless penalty contact).");
+    prm.declare_entry("Impact face boundaries",
+                      "",
+                      Anything(),
+                      "Boundaries whose largest current distance from the last axis is reported "
+                      "as mushroom_radius, with final_length (extent along the last axis); empty: "
+                      "the contact boundaries. Name the face here when it is held on the wall as a "
+                      "symmetry plane instead of touching it by contact.");
     prm.declare_entry("Wall point", "0, 0, 0", Anything(), "A point of the rigid wall plane (m).");
     prm.declare_entry("Wall normal",
                       "0, 1, 0",
@@ -248,6 +255,9 @@ namespace ember
     symmetry_ids = context.domain.boundary_ids(scene, "Mechanics/Symmetry boundaries");
     traction_ids = context.domain.boundary_ids(scene, "Mechanics/Traction boundaries");
     contact_ids  = context.domain.boundary_ids(scene, "Mechanics/Contact boundaries");
+    impact_face_ids = context.domain.boundary_ids(scene, "Mechanics/Impact face boundaries");
+    if (impact_face_ids.empty())
+      impact_face_ids = contact_ids;
     for (const auto id : velocity_ids)
       if (symmetry_ids.count(id) + traction_ids.count(id) > 0)
         scene.fail("Mechanics/Velocity boundaries",
@@ -1297,11 +1307,11 @@ namespace ember
       if (cell->is_locally_owned())
         {
           basis->reinit(cell, vertices, data);
-          std::vector<dealii::Point<dim>> on_contact;
+          std::vector<dealii::Point<dim>> on_impact_face;
           for (unsigned int face = 0; face < n_faces; ++face)
-            if (cell->face(face)->at_boundary() && contact_ids.count(cell->face(face)->boundary_id()) > 0)
+            if (cell->face(face)->at_boundary() && impact_face_ids.count(cell->face(face)->boundary_id()) > 0)
               for (unsigned int v = 0; v < dealii::GeometryInfo<dim>::vertices_per_face; ++v)
-                on_contact.push_back(cell->face(face)->vertex(v));
+                on_impact_face.push_back(cell->face(face)->vertex(v));
           for (unsigned int q = 0; q < data.n_points(); ++q)
             {
               dealii::Point<dim> x = data.points[q];
@@ -1310,11 +1320,11 @@ namespace ember
                   x[c] += data.values(i, q) * displacement[c](data.dof_indices[i]);
               top    = std::max(top, x[axis]);
               bottom = std::min(bottom, x[axis]);
-              const bool contact_vertex =
-                std::any_of(on_contact.begin(), on_contact.end(), [&](const dealii::Point<dim> &p) {
+              const bool impact_face_vertex =
+                std::any_of(on_impact_face.begin(), on_impact_face.end(), [&](const dealii::Point<dim> &p) {
                   return p.distance(data.points[q]) < 1e-10 * cell->diameter();
                 });
-              if (contact_vertex)
+              if (impact_face_vertex)
                 {
                   double r = 0;
                   for (unsigned int d = 0; d + 1 < dim; ++d)
@@ -1442,14 +1452,15 @@ namespace ember
         results["viscous_heat"]               = viscous_heat;
         results["heat_content_gain"]          = heat_content() - initial_heat_content;
       }
-    if (!contact_ids.empty())
+    if (!impact_face_ids.empty())
       {
         double length, radius;
         deformed_extent(length, radius);
-        results["final_length"]          = length;
-        results["mushroom_radius"]       = radius;
-        results["max_contact_penetration"] = max_contact_penetration;
+        results["final_length"]    = length;
+        results["mushroom_radius"] = radius;
       }
+    if (!contact_ids.empty())
+      results["max_contact_penetration"] = max_contact_penetration;
   }
 
   template class Mechanics<2>;

@@ -120,6 +120,8 @@ namespace ember
     std::set<dealii::types::boundary_id> symmetry_ids;
     std::set<dealii::types::boundary_id> traction_ids;
     std::set<dealii::types::boundary_id> contact_ids;
+    /** The impact face whose radius is reported (the contact boundaries unless named). */
+    std::set<dealii::types::boundary_id> impact_face_ids;
     RigidWall<dim>                       wall;
 
     std::unique_ptr<Basis<dim>> basis;
@@ -239,7 +241,7 @@ namespace ember
     /**
      * From the current positions of the mesh vertices: their extent along the
      * last axis (@p length) and the largest distance from that axis of a
-     * contact-face vertex (@p impact_radius).
+     * vertex of the impact face (@p impact_radius).
      */
     void
     deformed_extent(double &length, double &impact_radius) const;
