@@ -172,6 +172,13 @@ namespace ember
                       "",
                       Anything(),
                       "Boundaries that may touch the rigid wall (frictionless penalty contact).");
+    prm.declare_entry("Wall contact",
+                      "unilateral",
+                      Selection("unilateral|bilateral"),
+                      "unilateral: the wall only pushes, a face may leave it (rebound, lift-off); "
+                      "bilateral: the penalty also pulls a contact face back to the wall plane, so "
+                      "it slides on the wall but never leaves it (the held face of the Taylor bar "
+                      "benchmark; with CRK the way to hold a face under impact, doc/mechanics.md).");
     prm.declare_entry("Impact face boundaries",
                       "",
                       Anything(),
@@ -255,6 +262,7 @@ namespace ember
     symmetry_ids = context.domain.boundary_ids(scene, "Mechanics/Symmetry boundaries");
     traction_ids = context.domain.boundary_ids(scene, "Mechanics/Traction boundaries");
     contact_ids  = context.domain.boundary_ids(scene, "Mechanics/Contact boundaries");
+    bilateral_wall = scene.get("Mechanics/Wall contact") == "bilateral";
     impact_face_ids = context.domain.boundary_ids(scene, "Mechanics/Impact face boundaries");
     if (impact_face_ids.empty())
       impact_face_ids = contact_ids;
@@ -1041,11 +1049,9 @@ namespace ember
                   if (contact)
                     {
                       const double gap = wall.gap(X + u_q);
-                      if (gap < 0)
-                        {
-                          t -= kappa * gap * wall.normal;
-                          penetration = std::max(penetration, -gap);
-                        }
+                      if (gap < 0 || bilateral_wall)
+                        t -= kappa * gap * wall.normal;
+                      penetration = std::max(penetration, -gap);
                     }
                   if (penalized)
                     {

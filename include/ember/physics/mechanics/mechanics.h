@@ -120,6 +120,8 @@ namespace ember
     std::set<dealii::types::boundary_id> symmetry_ids;
     std::set<dealii::types::boundary_id> traction_ids;
     std::set<dealii::types::boundary_id> contact_ids;
+    /** Whether the wall also pulls contact faces back (they slide but never leave). */
+    bool                                 bilateral_wall = false;
     /** The impact face whose radius is reported (the contact boundaries unless named). */
     std::set<dealii::types::boundary_id> impact_face_ids;
     RigidWall<dim>                       wall;
