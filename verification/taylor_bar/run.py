@@ -98,7 +98,7 @@ def write_tables(rows):
         md.write("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
         for row in rows:
             md.write("| " + " | ".join([
-                row.get("variant", "wall"), row["method"], str(row["cells"]), row["status"],
+                row.get("variant", "bilateral"), row["method"], str(row["cells"]), row["status"],
                 millimetres(row["final_length"]),
                 "yes" if within(row["final_length"], LENGTH_RANGE) else "no",
                 millimetres(row["mushroom_radius"]),
@@ -118,9 +118,9 @@ def main():
     parser.add_argument("--refinements", default="1,2,3")
     parser.add_argument("--methods", default="fe,crk")
     parser.add_argument("--work", default="/tmp/ember_taylor_bar")
-    parser.add_argument("--variant", default="wall",
-                        help="a label for the rows of this invocation, e.g. wall (the scene as it is) "
-                             "or held (the face held on the wall plane, --set'ing the boundaries)")
+    parser.add_argument("--variant", default="bilateral",
+                        help="a label for the rows of this invocation, e.g. bilateral (the scene as it is), "
+                             "unilateral or held (with the --set that make them)")
     parser.add_argument("--set", action="append", default=[], metavar="PATH=VALUE",
                         help="extra scene settings, e.g. --set Output/Formats=vtu to keep the "
                              "fields for plot_shape.py")
