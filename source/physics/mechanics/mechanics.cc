@@ -550,6 +550,22 @@ namespace ember
   }
 
   template <int dim>
+  template <typename Function>
+  void
+  Mechanics<dim>::for_each_prescribed_face(const Function &f)
+  {
+    const unsigned int n_faces = dealii::GeometryInfo<dim>::faces_per_cell;
+    for (const auto &cell : context.domain.triangulation().active_cell_iterators())
+      if (cell->is_locally_owned())
+        for (unsigned int face = 0; face < n_faces; ++face)
+          {
+            const int slot = face_slot[cell->active_cell_index() * n_faces + face];
+            if (slot >= 0)
+              f(face_displacement[slot], face_shape(cell, face));
+          }
+  }
+
+  template <int dim>
   void
   Mechanics<dim>::assemble_lumped_mass()
   {
@@ -735,21 +751,12 @@ namespace ember
 
     // The CRK penalty pulls boundary points towards the displacement the
     // prescribed velocity has carried them by, starting from the initial one.
-    ShapeData<dim>     face_data;
-    const unsigned int n_faces = dealii::GeometryInfo<dim>::faces_per_cell;
-    for (const auto &cell : context.domain.triangulation().active_cell_iterators())
-      if (cell->is_locally_owned())
-        for (unsigned int face = 0; face < n_faces; ++face)
-          {
-            const int slot = face_slot[cell->active_cell_index() * n_faces + face];
-            if (slot < 0)
-              continue;
-            basis->reinit_face(cell, face, face_data);
-            face_displacement[slot].resize(face_data.n_points());
-            for (unsigned int q = 0; q < face_data.n_points(); ++q)
-              for (unsigned int c = 0; c < dim; ++c)
-                face_displacement[slot][q][c] = initial_displacement[c]->value(face_data.points[q]);
-          }
+    for_each_prescribed_face([&](std::vector<dealii::Tensor<1, dim>> &g, const ShapeData<dim> &face_data) {
+      g.resize(face_data.n_points());
+      for (unsigned int q = 0; q < face_data.n_points(); ++q)
+        for (unsigned int c = 0; c < dim; ++c)
+          g[q][c] = initial_displacement[c]->value(face_data.points[q]);
+    });
 
     if (heat != nullptr)
       {
@@ -1181,19 +1188,11 @@ namespace ember
       {
         for (unsigned int c = 0; c < dim; ++c)
           prescribed_velocity[c]->set_time(time_now + 0.5 * dt);
-        const unsigned int n_faces = dealii::GeometryInfo<dim>::faces_per_cell;
-        for (const auto &cell : context.domain.triangulation().active_cell_iterators())
-          if (cell->is_locally_owned())
-            for (unsigned int face = 0; face < n_faces; ++face)
-              {
-                const int slot = face_slot[cell->active_cell_index() * n_faces + face];
-                if (slot < 0)
-                  continue;
-                const ShapeData<dim> &face_data = face_shape(cell, face);
-                for (unsigned int q = 0; q < face_data.n_points(); ++q)
-                  for (unsigned int c = 0; c < dim; ++c)
-                    face_displacement[slot][q][c] += dt * prescribed_velocity[c]->value(face_data.points[q]);
-              }
+        for_each_prescribed_face([&](std::vector<dealii::Tensor<1, dim>> &g, const ShapeData<dim> &face_data) {
+          for (unsigned int q = 0; q < face_data.n_points(); ++q)
+            for (unsigned int c = 0; c < dim; ++c)
+              g[q][c] += dt * prescribed_velocity[c]->value(face_data.points[q]);
+        });
       }
 
     compute_forces(time_now + dt, dt);
@@ -1382,10 +1381,10 @@ namespace ember
                     value[c] += displacement[c](data.dof_indices[i]) * data.values(i, 0);
                 if (plastic)
                   {
-                    basis->reinit(cell_and_point.first, data);
-                    unsigned int nearest = 0;
-                    for (unsigned int q = 1; q < data.n_points(); ++q)
-                      if (data.points[q].distance(points[p]) < data.points[nearest].distance(points[p]))
+                    const ShapeData<dim> &cell_data = cell_shape(cell_and_point.first);
+                    unsigned int          nearest   = 0;
+                    for (unsigned int q = 1; q < cell_data.n_points(); ++q)
+                      if (cell_data.points[q].distance(points[p]) < cell_data.points[nearest].distance(points[p]))
                         nearest = q;
                     eps_p = point_state.at(cell_and_point.first, nearest)[n_sv + plastic_strain];
                   }
@@ -1456,7 +1455,7 @@ namespace ember
         // plastic_heat is all of it: the plastic share and the viscous work.
         results["plastic_heat"]               = plastic_heat;
         results["viscous_heat"]               = viscous_heat;
-        results["heat_content_gain"]          = heat_content() - initial_heat_content;
+        results["heat_content_gain"]          = heat_content_gain();
       }
     if (!impact_face_ids.empty())
       {

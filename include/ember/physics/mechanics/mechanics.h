@@ -168,6 +168,14 @@ namespace ember
     std::vector<std::vector<dealii::Tensor<1, dim>>> face_displacement;
     std::vector<int>                                 face_slot; ///< cell * faces + face -> slot
 
+    /**
+     * Call @p f(g, face data) for every locally owned face with a prescribed
+     * velocity (CRK penalty faces), g the displacement its points are pulled to.
+     */
+    template <typename Function>
+    void
+    for_each_prescribed_face(const Function &f);
+
     double        time_now         = 0;
     double        stable_step      = 0;
     double        smallest_step    = 0;
