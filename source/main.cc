@@ -8,6 +8,8 @@
 #include <ember/base/scene.h>
 #include <ember/physics/registry.h>
 #include <ember/simulation.h>
+#include <ember/studies/refinement_study.h>
+#include <ember/studies/transient_criticality_search.h>
 
 #include <iostream>
 #include <string>
@@ -46,6 +48,20 @@ namespace
           << entry.description << "\n";
     out << "\nEvery run writes <output dir>/summary.json; exit status 0: completed, 1: the run "
            "failed, 2: bad input.\n";
+  }
+
+  /** A study of many runs (a criticality search, a refinement study), or the scene once. */
+  template <int dim>
+  int
+  run_chosen(const ember::Scene &scene, const ember::RunOptions &options, MPI_Comm comm)
+  {
+    if (ember::wants_transient_criticality_search(scene))
+      return ember::search_transient_criticality<dim>(scene, options, comm);
+    if (ember::wants_refinement_study(scene))
+      ember::run_refinement_study<dim>(scene, options, comm);
+    else
+      ember::run_scene<dim>(scene, options, comm);
+    return 0;
   }
 
   CommandLine
@@ -141,8 +157,8 @@ main(int argc, char **argv)
       const ember::Scene scene(prm, line.scene_file, line.overrides);
       const long         dim = scene.get_integer("Dimension");
       if (dim == 2)
-        return ember::run_simulation<2>(scene, line.options, comm);
-      return ember::run_simulation<3>(scene, line.options, comm);
+        return run_chosen<2>(scene, line.options, comm);
+      return run_chosen<3>(scene, line.options, comm);
     }
   catch (const ember::InputError &e)
     {

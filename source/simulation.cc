@@ -1,433 +1,363 @@
-#include <deal.II/base/conditional_ostream.h>
-#include <deal.II/base/timer.h>
-
 #include <ember/base/function_expression.h>
 #include <ember/base/input_error.h>
-#include <ember/base/json_writer.h>
 #include <ember/base/progress.h>
 #include <ember/base/scene.h>
-#include <ember/discretization/basis.h>
+#include <ember/coupling/energy_balance.h>
+#include <ember/coupling/registry.h>
+#include <ember/discretization/discretization.h>
+#include <ember/fields/field_store.h>
 #include <ember/geometry/domain.h>
 #include <ember/io/field_output.h>
+#include <ember/io/probes.h>
 #include <ember/io/time_series.h>
-#include <ember/physics/chemistry/transient_criticality_search.h>
+#include <ember/materials/material_description.h>
 #include <ember/physics/registry.h>
 #include <ember/simulation.h>
-#include <ember/verification/convergence_study.h>
+#include <ember/simulation/run_report.h>
+#include <ember/simulation/time_scheme.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <filesystem>
-#include <iostream>
-#include <sstream>
 
 namespace ember
 {
+  template <int dim>
+  Simulation<dim>::Simulation(const Scene &               scene,
+                              MPI_Comm                    comm,
+                              dealii::ConditionalOStream &log,
+                              dealii::TimerOutput &       timer,
+                              const std::string &         directory,
+                              const RunSettings &         settings)
+    : scene(scene)
+    , comm(comm)
+    , log(log)
+    , timer(timer)
+    , directory(directory)
+    , settings(settings)
+  {}
+
+  template <int dim>
+  Simulation<dim>::~Simulation() = default;
+
+  template <int dim>
   void
-  declare_all_parameters(dealii::ParameterHandler &prm)
+  Simulation<dim>::setup()
   {
-    prm.declare_entry("Dimension",
-                      "2",
-                      dealii::Patterns::Integer(2, 3),
-                      "Spatial dimension of the scene.");
-    declare_function_constants(prm);
-
-    prm.enter_subsection("Physics");
-    prm.declare_entry("Enabled",
-                      "heat",
-                      dealii::Patterns::Anything(),
-                      "Comma-separated list of the physics to simulate (ember --help lists them). "
-                      "Only these are built, allocate fields and take time steps.");
-    prm.leave_subsection();
-
-    prm.enter_subsection("Time");
-    prm.declare_entry("Start time", "0", dealii::Patterns::Double(), "Time at the start of the run (s).");
-    prm.declare_entry("End time", "1", dealii::Patterns::Double(), "Time at the end of the run (s).");
-    prm.declare_entry("Time step", "0.1", dealii::Patterns::Double(), "Time step (s); must be positive.");
-    prm.leave_subsection();
-
-    prm.enter_subsection("Verification");
-    prm.declare_entry("Exact solution",
-                      "",
-                      dealii::Patterns::Anything(),
-                      "Exact solution u(x, t) of the verified field; empty: no error computation.");
-    prm.declare_entry("Exact gradient",
-                      "",
-                      dealii::Patterns::Anything(),
-                      "Its gradient as comma-separated components; empty: fourth-order finite "
-                      "differences of the exact solution (accurate to about 1e-11).");
-    prm.declare_entry("Verified physics",
-                      "heat",
-                      dealii::Patterns::Anything(),
-                      "The physics whose primary field is compared with the exact solution.");
-    prm.declare_entry("Refinement cycles",
-                      "1",
-                      dealii::Patterns::Integer(1, 20),
-                      "Number of successive refinements in a convergence study.");
-    prm.declare_entry("Refine mesh",
-                      "true",
-                      dealii::Patterns::Bool(),
-                      "Refine the mesh once more each cycle (rates with respect to h).");
-    prm.declare_entry("Refine time step",
-                      "false",
-                      dealii::Patterns::Bool(),
-                      "Halve the time step each cycle; alone, rates are with respect to the time step.");
-    prm.declare_entry("Expected rates",
-                      "",
-                      dealii::Patterns::Anything(),
-                      "Rates the last cycle must show: 'L2=2, H1=1' (each within the tolerance), "
-                      "'H1>=1' or 'L2<=0.1' (bounds, the tolerance allowed); the run fails otherwise.");
-    prm.declare_entry("Rate tolerance",
-                      "0.1",
-                      dealii::Patterns::Double(0),
-                      "Allowed deviation of a measured rate from its expected value.");
-    prm.leave_subsection();
-
-    Domain<2>::declare_parameters(prm);
-    declare_discretization_parameters(prm);
-    FieldOutput<2>::declare_parameters(prm);
-    TimeSeries::declare_parameters(prm);
-    PhysicsRegistry::instance().declare_parameters(prm);
-  }
-
-  namespace
-  {
-    template <int dim>
-    std::vector<dealii::Point<dim>>
-    parse_points(const Scene &scene, const std::string &path)
     {
-      std::vector<dealii::Point<dim>> points;
-      for (const std::string &item : scene.get_list(path, ";"))
-        {
-          std::vector<double> coordinates;
-          std::stringstream   s(item);
-          std::string         c;
-          while (std::getline(s, c, ','))
-            try
-              {
-                coordinates.push_back(std::stod(c));
-              }
-            catch (const std::exception &)
-              {
-                scene.fail(path, "'" + item + "' is not a list of numbers");
-              }
-          if (coordinates.size() != dim)
-            scene.fail(path, "'" + item + "' does not have " + std::to_string(dim) + " coordinates");
-          dealii::Point<dim> p;
-          for (unsigned int d = 0; d < dim; ++d)
-            p[d] = coordinates[d];
-          points.push_back(p);
-        }
-      return points;
+      dealii::TimerOutput::Scope scope(timer, "mesh");
+      mesh = std::make_unique<Domain<dim>>(scene, comm, settings.extra_refinements, directory);
     }
-  } // namespace
-
-  JsonValue
-  summary_header(const Scene &scene, const unsigned int dim, MPI_Comm comm, const std::string &directory)
-  {
-    JsonValue summary           = JsonValue::object();
-    summary["ember_version"]    = EMBER_VERSION;
-    summary["scene"]            = scene.file();
-    summary["dimension"]        = dim;
-    summary["physics"]          = scene.get_list("Physics/Enabled");
-    summary["method"]           = scene.get("Discretization/Method");
-    summary["mpi_ranks"]        = dealii::Utilities::MPI::n_mpi_processes(comm);
-    summary["output_directory"] = directory;
-    return summary;
+    log << mesh->description() << std::endl;
+    material       = std::make_unique<MaterialDescription>(scene);
+    discretization = std::make_unique<Discretization<dim>>(scene, *mesh, timer);
+    fields         = std::make_unique<FieldStore>();
+    create_physics();
+    build_discretization();
+    for (auto &p : physics)
+      p->setup();
+    connect();
+    if (discretization->is_built())
+      probes = std::make_unique<Probes<dim>>(scene, scene.get_points<dim>("Output/Monitor points"), *discretization, *mesh);
+    if (settings.shows_data_flow)
+      print_data_flow();
   }
 
-  std::string
-  output_directory(const Scene &scene, const RunOptions &options)
+  template <int dim>
+  void
+  Simulation<dim>::create_physics()
   {
-    if (!options.output_directory.empty())
-      return options.output_directory;
-    const std::string chosen = trim(scene.get("Output/Directory"));
-    return chosen.empty() ? "output/" + scene.name() : chosen;
+    const auto &registry = PhysicsRegistry::instance();
+    const auto  enabled  = scene.get_list("Physics/Enabled");
+    for (const auto &name : enabled)
+      {
+        // Each physics learns which fields the others provide (chemistry
+        // reads heat's temperature, or heats its points itself).
+        std::set<std::string> of_others;
+        for (const auto &other : enabled)
+          if (other != name)
+            for (const auto &field : registry.entries().at(other).provided_fields)
+              of_others.insert(field);
+        const SimulationContext<dim> context{
+          scene, *mesh, *material, *discretization, *fields, log, timer, directory, of_others};
+        physics.push_back(registry.create<dim>(name, context));
+      }
+    coupling_context = std::make_unique<SimulationContext<dim>>(
+      SimulationContext<dim>{scene, *mesh, *material, *discretization, *fields, log, timer, directory, {}});
+  }
+
+  template <int dim>
+  void
+  Simulation<dim>::build_discretization()
+  {
+    const bool needed = std::any_of(physics.begin(), physics.end(), [](const auto &p) { return p->needs_basis(); });
+    if (!needed)
+      return;
+    discretization->build();
+    // Explicit dynamics evaluates every cell at every sub-step: then every
+    // physics shares the kept shape data.
+    if (std::any_of(physics.begin(), physics.end(), [](const auto &p) { return p->keeps_shapes(); }))
+      discretization->shapes().keep_shapes();
+    log << "Discretization: " << discretization->basis().description() << std::endl;
+  }
+
+  template <int dim>
+  void
+  Simulation<dim>::connect()
+  {
+    for (auto &p : physics)
+      p->publish();
+    for (auto &p : physics)
+      p->connect();
+    std::vector<Physics<dim> *> all;
+    for (auto &p : physics)
+      all.push_back(p.get());
+    couplings = CouplingRegistry::instance().create_all(*coupling_context, all);
+    for (auto &c : couplings)
+      c->connect();
+    energy_balance = std::make_unique<EnergyBalance<dim>>(*coupling_context);
+    std::vector<Coupling<dim> *> joining;
+    for (auto &c : couplings)
+      joining.push_back(c.get());
+    scheme = std::make_unique<TimeScheme<dim>>(all, joining, *fields);
+  }
+
+  template <int dim>
+  void
+  Simulation<dim>::print_data_flow() const
+  {
+    if (!couplings.empty())
+      {
+        log << "Couplings:";
+        for (std::size_t i = 0; i < couplings.size(); ++i)
+          log << (i > 0 ? ", " : " ") << couplings[i]->name();
+        log << std::endl;
+      }
+    const auto flow = fields->description();
+    if (!flow.empty())
+      {
+        log << "Fields:" << std::endl;
+        for (const auto &line : flow)
+          log << "  " << line << std::endl;
+      }
+    log << (scheme->is_transient() ? "Time scheme, each step:" : "Steady solve:") << std::endl;
+    const auto stages = scheme->description();
+    for (std::size_t i = 0; i < stages.size(); ++i)
+      log << "  " << i + 1 << ". " << stages[i] << std::endl;
+  }
+
+  template <int dim>
+  JsonValue
+  Simulation<dim>::data_flow() const
+  {
+    JsonValue                flow = JsonValue::object();
+    std::vector<std::string> names;
+    for (const auto &c : couplings)
+      names.push_back(c->name());
+    flow["couplings"]   = names;
+    flow["fields"]      = fields->to_json();
+    flow["time_scheme"] = scheme->description();
+    return flow;
+  }
+
+  template <int dim>
+  void
+  Simulation<dim>::run()
+  {
+    output = std::make_unique<FieldOutput<dim>>(scene, directory);
+    series = std::make_unique<TimeSeries>(
+      scene, directory + "/time_series.csv", dealii::Utilities::MPI::this_mpi_process(comm) == 0 && settings.writes_output);
+    time  = scene.get_double("Time/Start time");
+    steps = 0;
+    if (scheme->is_transient())
+      run_clock();
+    else
+      run_steady();
+  }
+
+  template <int dim>
+  void
+  Simulation<dim>::run_steady()
+  {
+    scheme->solve_steady();
+    write_output(0);
+    record(0);
+  }
+
+  template <int dim>
+  void
+  Simulation<dim>::run_clock()
+  {
+    const double start_time = time;
+    const double end        = scene.get_double("Time/End time");
+    const double interval   = scene.get_integer("Output/Interval");
+    scheme->initialize(start_time);
+    energy_balance->initialize();
+    write_output(0);
+    record(0);
+    Progress     progress(std::cout, settings.shows_progress, start_time, end);
+    unsigned int n_outputs = 1;
+    // Steps of the time step, the last one shortened to land on End time.
+    while (time < end - 1e-12 * std::max(1.0, std::abs(end)))
+      {
+        const double dt = std::min(settings.time_step, end - time);
+        scheme->advance(time, dt);
+        time += dt;
+        ++steps;
+        progress.update(steps, time, dt);
+        record(steps);
+        if (interval > 0 && steps % static_cast<unsigned int>(interval) == 0)
+          write_output(n_outputs++);
+        if (scheme->wants_to_stop())
+          {
+            log << "Stopped at t = " << time << ": a physics' stop criterion was met" << std::endl;
+            stopped = true;
+            break;
+          }
+      }
+    if (interval == 0 || steps % static_cast<unsigned int>(interval) != 0)
+      write_output(n_outputs++);
+  }
+
+  template <int dim>
+  void
+  Simulation<dim>::write_output(const unsigned int index) const
+  {
+    if (!settings.writes_output)
+      return;
+    dealii::TimerOutput::Scope scope(timer, "output");
+    output->write(*mesh, physics, time, index);
+  }
+
+  template <int dim>
+  std::vector<std::pair<std::string, double>>
+  Simulation<dim>::monitored_values() const
+  {
+    std::vector<std::pair<std::string, double>> values;
+    for (const auto &p : physics)
+      for (const auto &v : p->monitored_values(probes.get()))
+        values.push_back(v);
+    for (const auto &c : couplings)
+      for (const auto &v : c->monitored_values())
+        values.push_back(v);
+    return values;
+  }
+
+  template <int dim>
+  void
+  Simulation<dim>::record(const unsigned int step) const
+  {
+    if (!settings.writes_output || !series->wanted(step))
+      return;
+    dealii::TimerOutput::Scope scope(timer, "output");
+    series->add(step, time, monitored_values());
+  }
+
+  template <int dim>
+  JsonValue
+  Simulation<dim>::results() const
+  {
+    JsonValue results       = JsonValue::object();
+    results["end_time"]     = time;
+    results["time_steps"]   = steps;
+    for (const auto &p : physics)
+      {
+        p->write_results(results);
+        for (const auto &[name, value] : p->monitored_values(probes.get()))
+          results[name] = value;
+      }
+    for (const auto &c : couplings)
+      c->write_results(results);
+    energy_balance->write_results(results);
+    return results;
+  }
+
+  template <int dim>
+  ErrorNorms
+  Simulation<dim>::errors(dealii::Function<dim> &exact, const std::string &verified) const
+  {
+    exact.set_time(time);
+    for (const auto &p : physics)
+      if (p->name() == verified)
+        return p->compute_errors(exact, time);
+    return {};
+  }
+
+  template <int dim>
+  const Domain<dim> &
+  Simulation<dim>::domain() const
+  {
+    return *mesh;
+  }
+
+  template <int dim>
+  unsigned long
+  Simulation<dim>::n_unknowns(const std::string &name) const
+  {
+    unsigned long n = 0;
+    for (const auto &p : physics)
+      if (name.empty() || p->name() == name)
+        n += p->n_unknowns();
+    return n;
+  }
+
+  template <int dim>
+  bool
+  Simulation<dim>::is_transient() const
+  {
+    return scheme->is_transient();
+  }
+
+  template <int dim>
+  double
+  Simulation<dim>::end_time() const
+  {
+    return time;
+  }
+
+  template <int dim>
+  bool
+  Simulation<dim>::stopped_by_physics() const
+  {
+    return stopped;
   }
 
   template <int dim>
   RunOutcome
   run_scene(const Scene &scene, const RunOptions &options, MPI_Comm comm)
   {
-    const auto         wall_start = std::chrono::steady_clock::now();
-    const bool         root       = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
-    const unsigned int n_ranks    = dealii::Utilities::MPI::n_mpi_processes(comm);
-    dealii::ConditionalOStream log(std::cout, root && !options.quiet);
-    RunOutcome                 outcome;
-
-    // Everything the scene asks for is checked before anything is written.
-    const auto enabled = scene.get_list("Physics/Enabled");
-    if (enabled.empty())
-      scene.fail("Physics/Enabled", "enable at least one physics (known: " +
-                                      PhysicsRegistry::instance().names() + ")");
-    for (const auto &name : enabled)
-      if (PhysicsRegistry::instance().entries().count(name) == 0)
-        scene.fail("Physics/Enabled",
-                   "unknown physics '" + name + "' (known: " + PhysicsRegistry::instance().names() + ")");
-    const double start_time = scene.get_double("Time/Start time");
-    const double end_time   = scene.get_double("Time/End time");
-    const double time_step0 = scene.get_positive_double("Time/Time step");
-    if (end_time < start_time)
-      scene.fail("Time/End time", "must not be before Time/Start time");
-    const unsigned int n_cycles     = scene.get_integer("Verification/Refinement cycles");
-    const bool         refine_mesh  = scene.get_bool("Verification/Refine mesh");
-    const bool         refine_time  = scene.get_bool("Verification/Refine time step");
-    const std::string  verified     = trim(scene.get("Verification/Verified physics"));
-    const auto         monitor      = parse_points<dim>(scene, "Output/Monitor points");
-    const unsigned int interval     = scene.get_integer("Output/Interval");
-    std::unique_ptr<dealii::Function<dim>> exact;
-    if (!trim(scene.get("Verification/Exact solution")).empty())
-      {
-        exact = parse_function_with_gradient<dim>(scene,
-                                                  "Verification/Exact solution",
-                                                  "Verification/Exact gradient");
-        if (std::find(enabled.begin(), enabled.end(), verified) == enabled.end())
-          scene.fail("Verification/Verified physics", "is not among the enabled physics");
-      }
-
-    const std::string directory = output_directory(scene, options);
-    if (root)
-      {
-        std::filesystem::create_directories(directory);
-        // A summary left by an earlier run must not pass for this one's.
-        std::filesystem::remove(directory + "/summary.json");
-      }
-    MPI_Barrier(comm);
-
-    // Timed on each rank by itself (no communicator): a failing run must be
-    // able to unwind without a collective call in the timer's destructor.
-    dealii::TimerOutput timer(log, dealii::TimerOutput::never, dealii::TimerOutput::wall_times);
-    JsonValue           summary = summary_header(scene, dim, comm, directory);
-
-    log << "Ember " << EMBER_VERSION << ": scene " << scene.file() << ", " << dim << "d";
-    if (!options.deterministic)
-      log << ", " << n_ranks << " MPI rank" << (n_ranks > 1 ? "s" : "");
-    log << "\nPhysics enabled: ";
-    for (std::size_t i = 0; i < enabled.size(); ++i)
-      log << (i > 0 ? ", " : "") << enabled[i];
-    log << std::endl;
-
-    ConvergenceStudy study(refine_time && !refine_mesh);
-    JsonValue        results = JsonValue::object();
-    unsigned long    n_unknowns = 0;
+    check_scene(scene);
+    RunReport report(scene, options, dim, comm);
+    report.print_header();
+    RunSettings settings;
+    settings.time_step      = scene.get_positive_double("Time/Time step");
+    settings.shows_progress = dealii::Utilities::MPI::this_mpi_process(comm) == 0 && !options.deterministic &&
+                              !options.quiet;
+    Simulation<dim> simulation(scene, comm, report.log(), report.timer(), report.directory(), settings);
+    RunOutcome      outcome;
+    JsonValue       results = JsonValue::object();
     try
       {
-        for (unsigned int cycle = 0; cycle < n_cycles; ++cycle)
-          {
-            const auto   cycle_start = std::chrono::steady_clock::now();
-            const bool   last_cycle  = (cycle + 1 == n_cycles);
-            const double time_step   = refine_time ? time_step0 / std::pow(2.0, cycle) : time_step0;
-
-            std::unique_ptr<Domain<dim>> domain;
-            {
-              dealii::TimerOutput::Scope scope(timer, "mesh");
-              domain = std::make_unique<Domain<dim>>(scene, comm, refine_mesh ? cycle : 0, directory);
-            }
-            if (n_cycles > 1)
-              log << "Cycle " << cycle << ": ";
-            log << domain->description() << std::endl;
-
-            const SimulationContext<dim> context{scene, *domain, log, timer, directory};
-            std::vector<std::unique_ptr<Physics<dim>>> physics;
-            for (const auto &name : enabled)
-              physics.push_back(PhysicsRegistry::instance().create<dim>(name, context));
-
-            // Every field a physics needs must come from an enabled physics.
-            for (const auto &p : physics)
-              for (const auto &field : p->required_fields())
-                if (std::none_of(physics.begin(), physics.end(), [&](const auto &q) {
-                      const auto provided = q->provided_fields();
-                      return std::find(provided.begin(), provided.end(), field) != provided.end();
-                    }))
-                  scene.fail("Physics/Enabled",
-                             p->name() + " needs the field '" + field +
-                               "', which no enabled physics provides");
-
-            for (auto &p : physics)
-              p->setup();
-            {
-              std::vector<Physics<dim> *> all;
-              for (auto &p : physics)
-                all.push_back(p.get());
-              for (auto &p : physics)
-                p->connect(all);
-            }
-            n_unknowns = 0;
-            for (const auto &p : physics)
-              n_unknowns += p->n_unknowns();
-
-            FieldOutput<dim> output(scene, directory);
-            TimeSeries       series(scene, directory + "/time_series.csv", root && last_cycle);
-            auto             write_output = [&](const double t, const unsigned int index) {
-              if (!last_cycle)
-                return;
-              dealii::TimerOutput::Scope scope(timer, "output");
-              output.write(*domain, physics, t, index);
-            };
-            auto record = [&](const unsigned int step, const double t) {
-              if (!last_cycle || !series.wanted(step))
-                return;
-              dealii::TimerOutput::Scope                  scope(timer, "output");
-              std::vector<std::pair<std::string, double>> values;
-              for (const auto &p : physics)
-                for (const auto &v : p->monitored_values(monitor))
-                  values.push_back(v);
-              series.add(step, t, values);
-            };
-
-            const bool transient = std::any_of(physics.begin(), physics.end(), [](const auto &p) {
-              return p->is_transient();
-            });
-            double       time  = start_time;
-            unsigned int steps = 0;
-            if (transient)
-              {
-                for (auto &p : physics)
-                  p->initialize(start_time);
-                write_output(time, 0);
-                record(0, time);
-                Progress     progress(std::cout,
-                                  root && !options.deterministic && !options.quiet && last_cycle,
-                                  start_time,
-                                  end_time);
-                unsigned int n_outputs = 1;
-                // Steps of time_step, the last one shortened to land on End time.
-                while (time < end_time - 1e-12 * std::max(1.0, std::abs(end_time)))
-                  {
-                    const double dt = std::min(time_step, end_time - time);
-                    for (auto &p : physics)
-                      p->advance(time, dt);
-                    time += dt;
-                    ++steps;
-                    progress.update(steps, time, dt);
-                    record(steps, time);
-                    if (interval > 0 && steps % interval == 0)
-                      write_output(time, n_outputs++);
-                    if (std::any_of(physics.begin(), physics.end(), [](const auto &p) {
-                          return p->wants_to_stop();
-                        }))
-                      {
-                        log << "Stopped at t = " << time << ": a physics' stop criterion was met" << std::endl;
-                        outcome.stopped_by_physics = last_cycle;
-                        break;
-                      }
-                  }
-                if (interval == 0 || steps % interval != 0)
-                  write_output(time, n_outputs++);
-              }
-            else
-              {
-                for (auto &p : physics)
-                  p->solve_steady();
-                write_output(time, 0);
-                record(0, time);
-              }
-
-            if (exact)
-              {
-                exact->set_time(time);
-                const auto verified_physics =
-                  std::find_if(physics.begin(), physics.end(), [&](const auto &p) {
-                    return p->name() == verified;
-                  });
-                // The cost of the solution, not of measuring its error.
-                const double solution_seconds =
-                  std::chrono::duration<double>(std::chrono::steady_clock::now() - cycle_start).count();
-                ConvergenceStudy::Cycle c;
-                c.cycle        = cycle;
-                c.h            = domain->maximal_cell_diameter();
-                c.time_step    = transient ? time_step : 0.0;
-                c.n_dofs       = (*verified_physics)->n_unknowns();
-                {
-                  dealii::TimerOutput::Scope scope(timer, "verification");
-                  c.errors = (*verified_physics)->compute_errors(*exact, time);
-                }
-                c.wall_seconds = solution_seconds;
-                study.add(c);
-              }
-
-            if (last_cycle)
-              {
-                outcome.end_time      = time;
-                results["end_time"]   = time;
-                results["time_steps"] = steps;
-                for (const auto &p : physics)
-                  {
-                    p->write_results(results);
-                    for (const auto &[name, value] : p->monitored_values(monitor))
-                      results[name] = value;
-                  }
-              }
-          }
-
-        if (exact)
-          {
-            if (root)
-              study.write_csv(directory + "/convergence.csv");
-            if (root)
-              study.print(std::cout, options.deterministic);
-            results["convergence"] = study.to_json();
-            const std::string failed = study.check_expected_rates(scene);
-            if (!failed.empty())
-              throw RunError("Verification: " + failed + " (" + scene.file() + ", Verification/Expected rates)");
-            if (!trim(scene.get("Verification/Expected rates")).empty())
-              log << "Expected rates hold: " << scene.get("Verification/Expected rates") << " within "
-                  << scene.get("Verification/Rate tolerance") << std::endl;
-          }
-        summary["status"] = "completed";
+        simulation.setup();
+        report.summary()["data_flow"] = simulation.data_flow();
+        simulation.run();
+        results = simulation.results();
       }
     catch (const std::exception &e)
       {
-        summary["status"]  = "failed";
-        summary["message"] = e.what();
-        summary["results"] = results;
-        summary["wall_time"] =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-        if (root)
-          write_json_file(directory + "/summary.json", summary);
+        report.write_failure(e, results);
         throw;
       }
-
-    summary["n_unknowns"] = n_unknowns;
-    summary["wall_time"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-    JsonValue timers     = JsonValue::object();
-    for (const auto &[section, seconds] : timer.get_summary_data(dealii::TimerOutput::total_wall_time))
-      timers[section] = seconds;
-    summary["timers"]  = timers;
-    summary["results"] = results;
-    if (root)
-      write_json_file(directory + "/summary.json", summary);
-
-    log << "Timed sections:";
-    for (const auto &[section, seconds] : timer.get_summary_data(dealii::TimerOutput::total_wall_time))
-      log << " [" << section << "]";
-    log << std::endl;
-    if (!options.deterministic && !options.quiet)
-      timer.print_summary();
-    log << "Results written to " << directory << std::endl;
-    outcome.summary = summary;
+    report.write_completion(results, simulation.n_unknowns());
+    outcome.stopped_by_physics = simulation.stopped_by_physics();
+    outcome.end_time           = simulation.end_time();
+    outcome.summary            = report.summary();
     return outcome;
   }
 
-  template <int dim>
-  int
-  run_simulation(const Scene &scene, const RunOptions &options, MPI_Comm comm)
-  {
-    const auto enabled = scene.get_list("Physics/Enabled");
-    if (std::find(enabled.begin(), enabled.end(), "chemistry") != enabled.end() &&
-        scene.get("Chemistry/Criticality/Search") == "transient")
-      return search_transient_criticality<dim>(scene, options, comm);
-    run_scene<dim>(scene, options, comm);
-    return 0;
-  }
-
+  template class Simulation<2>;
+  template class Simulation<3>;
   template RunOutcome
   run_scene<2>(const Scene &, const RunOptions &, MPI_Comm);
   template RunOutcome
   run_scene<3>(const Scene &, const RunOptions &, MPI_Comm);
-  template int
-  run_simulation<2>(const Scene &, const RunOptions &, MPI_Comm);
-  template int
-  run_simulation<3>(const Scene &, const RunOptions &, MPI_Comm);
 } // namespace ember

@@ -17,7 +17,7 @@ namespace ember
   {
     prm.declare_entry("Function constants",
                       "",
-                      dealii::Patterns::Anything(),
+                      dealii::Patterns::List(dealii::Patterns::Anything()),
                       "Named constants usable in every function expression of the scene, "
                       "as 'name=value' pairs separated by commas (pi and e are always defined).");
   }

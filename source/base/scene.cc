@@ -1,6 +1,7 @@
 #include <deal.II/base/exceptions.h>
 
 #include <ember/base/input_error.h>
+#include <ember/base/patterns.h>
 #include <ember/base/scene.h>
 
 #include <cmath>
@@ -105,22 +106,18 @@ namespace ember
                     "cannot open scene file '" + scene_file +
                       "' (it does not exist or is not readable)");
     }
+    record_line_numbers();
     try
       {
         prm.parse_input(scene_file, "", false, false);
       }
     catch (const std::exception &e)
       {
-        // deal.II says "Line <n> of file <f>: ..."; say "f:n: ..." like a compiler.
-        static const std::regex where_deal_ii_says("^Line <([0-9]+)> of file <([^>]*)>: ?");
-        throw InputError(
-          std::regex_replace(deal_ii_message(e), where_deal_ii_says, "$2:$1: "));
+        throw InputError(explain_parse_error(deal_ii_message(e)));
       }
-    record_line_numbers();
 
     for (const auto &[path, value] : overrides)
       {
-        const std::string what = "--set '" + path + "=" + value + "'";
         try
           {
             at_path(prm, path, [&](dealii::ParameterHandler &p, const std::string &name) {
@@ -130,15 +127,58 @@ namespace ember
           }
         catch (const dealii::ParameterHandler::ExcEntryUndeclared &)
           {
-            throw InputError(what + ": there is no parameter '" + path +
-                             "' (ember --print-parameters lists them all)");
+            throw InputError("--set '" + path + "=" + value + "': there is no parameter '" + path + "'" +
+                             moved_to(path) + " (ember --print-parameters lists them all)");
           }
         catch (const std::exception &e)
           {
-            throw InputError(what + ": " + deal_ii_message(e));
+            // "The string <v> does not match the given pattern <[...]>."
+            static const std::regex mismatch(R"(^The string <.*> does not match the given pattern <(.*)>\.?$)");
+            std::smatch             m;
+            const std::string       message = deal_ii_message(e);
+            if (std::regex_match(message, m, mismatch))
+              throw InputError("--set " + path + " = " + value + ": " + requirement_of_pattern(m[1]));
+            throw InputError("--set '" + path + "=" + value + "': " + message);
           }
         origin_of_path[path] = "--set " + path;
       }
+  }
+
+  std::string
+  Scene::explain_parse_error(const std::string &message) const
+  {
+    // deal.II says "Line <n> of file <f>: ..."; say "f:n: Path = value: ..." like a compiler.
+    static const std::regex where(R"(^Line <([0-9]+)> of file <([^>]*)>: ?(.*)$)");
+    static const std::regex mismatch(
+      R"(^The entry value (.*) for the entry named (.*) does not match the given pattern: (.*)$)");
+    static const std::regex undeclared(R"(^No entry with name <(.*)> was declared in the current subsection\.$)");
+    std::smatch m;
+    if (!std::regex_match(message, m, where))
+      return message;
+    const std::string place = m[2].str() + ":" + m[1].str() + ": ";
+    const std::string rest  = m[3];
+    const auto        path  = path_at_line.find(std::stoul(m[1]));
+    if (path == path_at_line.end())
+      return place + rest;
+    if (std::regex_match(rest, m, mismatch))
+      return place + path->second + " = " + m[1].str() + ": " + requirement_of_pattern(m[3]);
+    if (std::regex_match(rest, m, undeclared))
+      return place + "there is no parameter '" + path->second + "'" + moved_to(path->second) +
+             " (ember --print-parameters lists them all)";
+    return place + rest;
+  }
+
+  std::string
+  Scene::moved_to(const std::string &path)
+  {
+    // Parameters that found another place when the physics became siblings.
+    if (path == "Chemistry/Coupling")
+      return ": it moved to Coupling/Heat and chemistry/Scheme";
+    const std::string mechanical_model = "Mechanics/Material/";
+    if (path.rfind(mechanical_model, 0) == 0)
+      return ": it moved to Material/" + path.substr(mechanical_model.size()) +
+             " (the one material description of the body)";
+    return "";
   }
 
   void
@@ -170,6 +210,7 @@ namespace ember
             path += trim(line.substr(4, equal - 4));
             origin_of_path[path] =
               scene_file + ":" + std::to_string(line_number) + ": " + path;
+            path_at_line[line_number] = path;
           }
       }
   }
@@ -272,6 +313,67 @@ namespace ember
     return items;
   }
 
+  namespace
+  {
+    /** The numbers of a comma-separated list (the pattern made sure they are numbers). */
+    std::vector<double>
+    numbers_of(const std::string &text)
+    {
+      std::vector<double> values;
+      std::string         item;
+      for (const char c : text + ",")
+        if (c == ',')
+          {
+            if (!trim(item).empty())
+              values.push_back(std::stod(trim(item)));
+            item.clear();
+          }
+        else
+          item += c;
+      return values;
+    }
+  } // namespace
+
+  template <int dim>
+  dealii::Tensor<1, dim>
+  Scene::get_vector(const std::string &path) const
+  {
+    const std::vector<double> values = numbers_of(get(path));
+    if (values.size() < dim)
+      fail(path, "needs " + std::to_string(dim) + " comma-separated numbers");
+    dealii::Tensor<1, dim> t;
+    for (unsigned int d = 0; d < dim; ++d)
+      t[d] = values[d];
+    return t;
+  }
+
+  template <int dim>
+  std::vector<dealii::Point<dim>>
+  Scene::get_points(const std::string &path) const
+  {
+    std::vector<dealii::Point<dim>> points;
+    for (const std::string &item : get_list(path, ";"))
+      {
+        const std::vector<double> coordinates = numbers_of(item);
+        if (coordinates.size() != dim)
+          fail(path, "'" + item + "' does not have " + std::to_string(dim) + " coordinates");
+        dealii::Point<dim> p;
+        for (unsigned int d = 0; d < dim; ++d)
+          p[d] = coordinates[d];
+        points.push_back(p);
+      }
+    return points;
+  }
+
+  template dealii::Tensor<1, 2>
+  Scene::get_vector<2>(const std::string &) const;
+  template dealii::Tensor<1, 3>
+  Scene::get_vector<3>(const std::string &) const;
+  template std::vector<dealii::Point<2>>
+  Scene::get_points<2>(const std::string &) const;
+  template std::vector<dealii::Point<3>>
+  Scene::get_points<3>(const std::string &) const;
+
   std::string
   Scene::get_path(const std::string &path) const
   {
@@ -280,6 +382,19 @@ namespace ember
       return value;
     const auto slash = scene_file.find_last_of('/');
     return slash == std::string::npos ? value : scene_file.substr(0, slash + 1) + value;
+  }
+
+  bool
+  Scene::is_set(const std::string &path) const
+  {
+    return origin_of_path.count(path) > 0;
+  }
+
+  std::string
+  Scene::first_set_under(const std::string &prefix) const
+  {
+    const auto it = origin_of_path.lower_bound(prefix);
+    return it != origin_of_path.end() && it->first.rfind(prefix, 0) == 0 ? it->first : std::string();
   }
 
   std::string

@@ -191,7 +191,8 @@ namespace ember
   void
   CRKBasis<dim>::evaluate(const cell_iterator &            cell,
                           const dealii::FEValuesBase<dim> &values,
-                          ShapeData<dim> &                 data) const
+                          ShapeData<dim> &                 data,
+                          dealii::Table<2, double> *       windows) const
   {
     const unsigned int c    = cell->active_cell_index();
     const auto &       cand = candidates[c];
@@ -235,8 +236,8 @@ namespace ember
     const bool correct = vci && !eta.empty();
     if (correct)
       data.corrected_test_gradients.reinit(n, nq);
-    if (vci)
-      window_values.reinit(n, nq);
+    if (windows != nullptr)
+      windows->reinit(n, nq);
     for (unsigned int q = 0; q < nq; ++q)
       {
         const dealii::Point<dim> x = values.quadrature_point(q);
@@ -283,13 +284,14 @@ namespace ember
             data.values(i, q)    = psi[i];
             data.gradients(i, q) = grad_psi[i];
           }
-        if (vci)
+        if (correct || windows != nullptr)
           for (unsigned int i = 0; i < n; ++i)
             {
               double                 phi;
               dealii::Tensor<1, dim> grad_phi;
               kernel->window(neighbors[i], phi, grad_phi);
-              window_values(i, q) = phi;
+              if (windows != nullptr)
+                (*windows)(i, q) = phi;
               if (!correct)
                 continue;
               auto        g = grad_psi[i];
@@ -325,17 +327,19 @@ namespace ember
     std::vector<double>       A(N * m * m, 0.0), R(N * m * dim, 0.0);
     ShapeData<dim>            data;
     std::vector<double>       q(m);
+    dealii::Table<2, double>  windows;
     for (const auto &cell : domain.triangulation().active_cell_iterators())
       if (cell->is_locally_owned())
         {
-          reinit(cell, data);
+          cell_values.reinit(cell);
+          evaluate(cell, cell_values, data, &windows);
           for (unsigned int p = 0; p < data.n_points(); ++p)
             for (unsigned int i = 0; i < data.n_dofs(); ++i)
               {
                 const unsigned int I      = data.dof_indices[i];
                 const double       a      = cloud->support(I);
                 const auto         offset = data.points[p] - cloud->position(I);
-                const double       phi    = window_values(i, p); // as evaluated, any distance
+                const double       phi    = windows(i, p); // as evaluated, any distance
                 for (unsigned int k = 0; k < m; ++k)
                   q[k] = k == 0 ? 1.0 : offset[k - 1] / a;
                 const double w = data.JxW[p];

@@ -2,6 +2,7 @@
 #include <deal.II/lac/solver_control.h>
 
 #include <ember/base/input_error.h>
+#include <ember/base/patterns.h>
 #include <ember/base/scene.h>
 #include <ember/discretization/linear_solver.h>
 
@@ -19,8 +20,10 @@ namespace ember
                       "cg-amg: conjugate gradients with hypre BoomerAMG; mumps: sparse direct.");
     prm.declare_entry("Relative tolerance",
                       "1e-10",
-                      dealii::Patterns::Double(0),
-                      "Iterate until the residual norm is below this fraction of the right-hand side's.");
+                      Patterns::Positive(),
+                      "Iterate until the residual is below this fraction of the initial one, b - A x0 "
+                      "with x0 the current state (so the tolerance is relative to the change a step "
+                      "makes, not to the whole right-hand side).");
     prm.declare_entry("Maximum iterations",
                       "1000",
                       dealii::Patterns::Integer(1),
@@ -63,16 +66,29 @@ namespace ember
         x = 0;
         return 0;
       }
-    dealii::SolverControl control(maximum_iterations, relative_tolerance * b_norm);
+    if (solver_type == "mumps")
+      {
+        dealii::SolverControl                    control(maximum_iterations, relative_tolerance * b_norm);
+        dealii::PETScWrappers::SparseDirectMUMPS direct(control, mpi_communicator);
+        direct.set_symmetric_mode(symmetric);
+        direct.solve(matrix, x, b);
+        return 1;
+      }
+    // Iterate on the correction to the initial guess, A d = b - A x, to the
+    // tolerance relative to that residual: a tolerance relative to |b| would
+    // let a time step whose change is small against the mass term (a short
+    // step, a weak source) stop before it starts and lose the change.
+    dealii::PETScWrappers::MPI::Vector residual(b);
+    matrix.vmult(residual, x);
+    residual.sadd(-1.0, 1.0, b);
+    const double residual_norm = residual.l2_norm();
+    if (residual_norm == 0)
+      return 0;
+    dealii::SolverControl              control(maximum_iterations, relative_tolerance * residual_norm);
+    dealii::PETScWrappers::MPI::Vector correction(b);
+    correction = 0;
     try
       {
-        if (solver_type == "mumps")
-          {
-            dealii::PETScWrappers::SparseDirectMUMPS direct(control, mpi_communicator);
-            direct.set_symmetric_mode(symmetric);
-            direct.solve(matrix, x, b);
-            return 1;
-          }
         if (matrix_changed || !amg)
           {
             dealii::PETScWrappers::PreconditionBoomerAMG::AdditionalData data;
@@ -84,14 +100,15 @@ namespace ember
         if (symmetric)
           {
             dealii::PETScWrappers::SolverCG cg(control, mpi_communicator);
-            cg.solve(matrix, x, b, *amg);
+            cg.solve(matrix, correction, residual, *amg);
           }
         else
           {
             dealii::PETScWrappers::SolverGMRES gmres(
               control, mpi_communicator, dealii::PETScWrappers::SolverGMRES::AdditionalData(100));
-            gmres.solve(matrix, x, b, *amg);
+            gmres.solve(matrix, correction, residual, *amg);
           }
+        x += correction;
       }
     catch (const dealii::SolverControl::NoConvergence &e)
       {

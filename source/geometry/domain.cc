@@ -34,7 +34,7 @@ namespace ember
                       "hyper_cube(left, right, colorize).");
     prm.declare_entry("Mesh file",
                       "",
-                      dealii::Patterns::Anything(),
+                      dealii::Patterns::FileName(),
                       "A gmsh mesh (.msh) or gmsh script (.geo, meshed by the gmsh executable) "
                       "to read instead of a generator; relative to the scene file's folder.");
     prm.declare_entry("Global refinement",
@@ -43,7 +43,7 @@ namespace ember
                       "Number of global refinements of the coarse mesh.");
     prm.declare_entry("Boundary names",
                       "",
-                      dealii::Patterns::Anything(),
+                      dealii::Patterns::List(dealii::Patterns::Anything()),
                       "Names for boundary ids, as 'name=id' pairs separated by commas, e.g. "
                       "'left=0, right=1'. Boundary conditions may use the names, the ids, or all.");
     prm.declare_entry("Coordinate system",

@@ -1,6 +1,7 @@
 #include <deal.II/base/data_out_base.h>
 #include <deal.II/numerics/data_out.h>
 
+#include <ember/base/patterns.h>
 #include <ember/base/scene.h>
 #include <ember/geometry/domain.h>
 #include <ember/io/field_output.h>
@@ -18,7 +19,7 @@ namespace ember
     prm.enter_subsection("Output");
     prm.declare_entry("Directory",
                       "",
-                      dealii::Patterns::Anything(),
+                      dealii::Patterns::DirectoryName(),
                       "Folder for the run's results; empty: output/<scene name> in the current "
                       "folder. The command line's --output-dir takes precedence.");
     prm.declare_entry("Formats",
@@ -31,7 +32,7 @@ namespace ember
                       "Write fields every this many time steps; 0: only the initial and final state.");
     prm.declare_entry("Monitor points",
                       "",
-                      dealii::Patterns::Anything(),
+                      Patterns::points(),
                       "Points whose values go into time_series.csv and summary.json, as coordinate "
                       "lists separated by ';', e.g. '0.5, 0.5; 0.25, 0.75' (reference coordinates "
                       "for mechanics, which also reports the equivalent plastic strain eps_p there "

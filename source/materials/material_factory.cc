@@ -1,30 +1,33 @@
 // The Material subsection: declaration of every model's parameters, and the
 // factory that reads and checks them and builds the model the scene names.
 
+#include <ember/base/input_error.h>
+#include <ember/base/patterns.h>
 #include <ember/base/scene.h>
 #include <ember/materials/drucker_prager.h>
 #include <ember/materials/j2_plasticity.h>
 #include <ember/materials/material_model.h>
 #include <ember/materials/neo_hookean.h>
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
+#include <map>
 
 namespace ember
 {
   void
-  declare_material_parameters(dealii::ParameterHandler &prm)
+  declare_mechanical_model_parameters(dealii::ParameterHandler &prm)
   {
     using namespace dealii::Patterns;
-    prm.enter_subsection("Material");
     prm.declare_entry("Model",
                       "neo-hookean",
-                      Selection("neo-hookean|j2|drucker-prager"),
+                      Selection(material_model_names()),
                       "neo-hookean: compressible hyperelastic solid; j2: von Mises plasticity at finite "
                       "strain (Hencky elasticity, isotropic hardening of the J2 subsection); "
                       "drucker-prager: pressure-dependent plasticity of the Drucker-Prager subsection.");
-    prm.declare_entry("Density", "1860", Double(), "Reference (undeformed) density rho0 (kg/m^3); must be positive.");
-    prm.declare_entry("Young's modulus", "1.0e10", Double(), "Young's modulus E of the small-strain limit (Pa); must be positive.");
-    prm.declare_entry("Poisson ratio", "0.3", Double(), "Poisson's ratio nu (dimensionless); -1 < nu < 0.5.");
+    prm.declare_entry("Young's modulus", "1.0e10", ember::Patterns::Positive(), "Young's modulus E of the small-strain limit (Pa); must be positive.");
+    prm.declare_entry("Poisson ratio", "0.3", Double(-1, 0.5), "Poisson's ratio nu (dimensionless); -1 < nu < 0.5.");
 
     prm.enter_subsection("J2");
     prm.declare_entry("Hardening",
@@ -33,28 +36,28 @@ namespace ember
                       "linear: sigma_y = sigma_y0 + H eps_p; johnson-cook: sigma_y = (A + B eps_p^n) (1 + C "
                       "ln(max(epsdot_p/epsdot_0, 1))) (1 - T*^m) with the constants of the Johnson-Cook "
                       "subsection.");
-    prm.declare_entry("Yield stress", "1.0e8", Double(), "Linear hardening: initial yield stress sigma_y0 (Pa); must be positive.");
-    prm.declare_entry("Hardening modulus", "0", Double(), "Linear hardening: slope H of yield stress against equivalent plastic strain (Pa); >= 0.");
+    prm.declare_entry("Yield stress", "1.0e8", ember::Patterns::Positive(), "Linear hardening: initial yield stress sigma_y0 (Pa); must be positive.");
+    prm.declare_entry("Hardening modulus", "0", Double(0), "Linear hardening: slope H of yield stress against equivalent plastic strain (Pa); >= 0.");
     prm.enter_subsection("Johnson-Cook");
     // Defaults: 4340 steel of Johnson & Cook (1983), table 1.
-    prm.declare_entry("A", "7.92e8", Double(), "Yield stress at zero plastic strain, reference rate and temperature (Pa); must be positive.");
-    prm.declare_entry("B", "5.10e8", Double(), "Strain-hardening coefficient (Pa); >= 0.");
-    prm.declare_entry("n", "0.26", Double(), "Strain-hardening exponent (dimensionless); must be positive.");
-    prm.declare_entry("C", "0.014", Double(), "Strain-rate coefficient (dimensionless); >= 0.");
-    prm.declare_entry("m", "1.03", Double(), "Thermal-softening exponent (dimensionless); must be positive.");
-    prm.declare_entry("Reference strain rate", "1", Double(), "epsdot_0, below which the rate has no effect (1/s); must be positive.");
-    prm.declare_entry("Reference temperature", "293", Double(), "T_ref at and below which there is no thermal softening (K); must be positive.");
-    prm.declare_entry("Melting temperature", "1793", Double(), "T_melt at and above which the yield stress is zero (K); must exceed the reference temperature.");
+    prm.declare_entry("A", "7.92e8", ember::Patterns::Positive(), "Yield stress at zero plastic strain, reference rate and temperature (Pa); must be positive.");
+    prm.declare_entry("B", "5.10e8", Double(0), "Strain-hardening coefficient (Pa); >= 0.");
+    prm.declare_entry("n", "0.26", ember::Patterns::Positive(), "Strain-hardening exponent (dimensionless); must be positive.");
+    prm.declare_entry("C", "0.014", Double(0), "Strain-rate coefficient (dimensionless); >= 0.");
+    prm.declare_entry("m", "1.03", ember::Patterns::Positive(), "Thermal-softening exponent (dimensionless); must be positive.");
+    prm.declare_entry("Reference strain rate", "1", ember::Patterns::Positive(), "epsdot_0, below which the rate has no effect (1/s); must be positive.");
+    prm.declare_entry("Reference temperature", "293", ember::Patterns::Positive(), "T_ref at and below which there is no thermal softening (K); must be positive.");
+    prm.declare_entry("Melting temperature", "1793", ember::Patterns::Positive(), "T_melt at and above which the yield stress is zero (K); must exceed the reference temperature.");
     prm.leave_subsection();
     prm.leave_subsection();
 
     prm.enter_subsection("Drucker-Prager");
-    prm.declare_entry("Cohesion", "1.0e7", Double(), "Initial cohesion c0 (Pa); must be positive.");
-    prm.declare_entry("Cohesion hardening modulus", "0", Double(), "Slope H of cohesion against the hardening variable, c = c0 + H eps_p (Pa); >= 0.");
-    prm.declare_entry("Friction angle", "30", Double(), "Internal friction angle phi (degrees); 0 <= phi < 90.");
+    prm.declare_entry("Cohesion", "1.0e7", ember::Patterns::Positive(), "Initial cohesion c0 (Pa); must be positive.");
+    prm.declare_entry("Cohesion hardening modulus", "0", Double(0), "Slope H of cohesion against the hardening variable, c = c0 + H eps_p (Pa); >= 0.");
+    prm.declare_entry("Friction angle", "30", Double(0, 90), "Internal friction angle phi (degrees); 0 <= phi < 90.");
     prm.declare_entry("Dilatancy angle",
                       "30",
-                      Double(),
+                      Double(0, 90),
                       "Dilatancy angle psi of the flow potential (degrees); psi = phi is associative flow, "
                       "0 <= psi <= phi.");
     prm.declare_entry("Cone fit",
@@ -64,10 +67,9 @@ namespace ember
                       "meridian) or plane strain (same collapse load in plane strain).");
     prm.declare_entry("Viscosity",
                       "0",
-                      Double(),
+                      Double(0),
                       "Perzyna viscosity eta (Pa s): overstress = eta * plastic multiplier rate; 0 is "
                       "rate-independent plasticity; >= 0.");
-    prm.leave_subsection();
     prm.leave_subsection();
   }
 
@@ -129,19 +131,58 @@ namespace ember
                                              scene.get_nonnegative_double(dp + "/Cohesion hardening modulus"),
                                              scene.get_nonnegative_double(dp + "/Viscosity"));
     }
+
+    using Factory = std::function<std::unique_ptr<MaterialModel>(const Scene &, const std::string &, double)>;
+
+    /** Every mechanical model, by the name Material/Model takes. */
+    const std::map<std::string, Factory> &
+    registered_models()
+    {
+      static const std::map<std::string, Factory> models = {
+        {"neo-hookean",
+         [](const Scene &scene, const std::string &section, const double density) {
+           return std::make_unique<NeoHookean>(density, read_elastic_constants(scene, section));
+         }},
+        {"j2",
+         [](const Scene &scene, const std::string &section, const double density) {
+           return std::make_unique<J2Plasticity>(density,
+                                                 read_elastic_constants(scene, section),
+                                                 read_hardening(scene, section + "/J2"));
+         }},
+        {"drucker-prager",
+         [](const Scene &scene, const std::string &section, const double density) {
+           return read_drucker_prager(scene, section + "/Drucker-Prager", density, read_elastic_constants(scene, section));
+         }},
+      };
+      return models;
+    }
   } // namespace
 
-  std::unique_ptr<MaterialModel>
-  create_material(const Scene &scene, const std::string &section)
+  std::string
+  material_model_names()
   {
-    const std::string      model   = scene.get(section + "/Model");
-    const double           density = scene.get_positive_double(section + "/Density");
-    const ElasticConstants elastic = read_elastic_constants(scene, section);
+    std::string names;
+    for (const auto &[name, factory] : registered_models())
+      names += (names.empty() ? "" : "|") + name;
+    return names;
+  }
 
-    if (model == "neo-hookean")
-      return std::make_unique<NeoHookean>(density, elastic);
-    if (model == "j2")
-      return std::make_unique<J2Plasticity>(density, elastic, read_hardening(scene, section + "/J2"));
-    return read_drucker_prager(scene, section + "/Drucker-Prager", density, elastic);
+  std::unique_ptr<MaterialModel>
+  create_material_model(const std::string &model, const Scene &scene, const std::string &section, const double density)
+  {
+    const auto entry = registered_models().find(model);
+    if (entry == registered_models().end())
+      {
+        std::string known = material_model_names();
+        std::replace(known.begin(), known.end(), '|', ' ');
+        throw InputError("unknown material model '" + model + "' (known: " + known + ")");
+      }
+    return entry->second(scene, section, density);
+  }
+
+  std::unique_ptr<MaterialModel>
+  create_material(const Scene &scene, const std::string &section, const double density)
+  {
+    return create_material_model(scene.get(section + "/Model"), scene, section, density);
   }
 } // namespace ember

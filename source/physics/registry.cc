@@ -25,11 +25,22 @@ namespace ember
   }
 
   std::string
-  PhysicsRegistry::names() const
+  PhysicsRegistry::names(const std::string &separator) const
   {
     std::string list;
     for (const auto &[name, entry] : registered)
-      list += (list.empty() ? "" : ", ") + name;
+      list += (list.empty() ? "" : separator) + name;
+    return list;
+  }
+
+  std::string
+  PhysicsRegistry::providers_of(const std::string &field) const
+  {
+    std::string list;
+    for (const auto &[name, entry] : registered)
+      for (const auto &provided : entry.provided_fields)
+        if (provided == field)
+          list += (list.empty() ? "" : ", ") + name;
     return list;
   }
 

@@ -10,8 +10,8 @@
 #include <deal.II/base/mpi.h>
 
 #include <ember/base/input_error.h>
-#include <ember/physics/chemistry/point_reactors.h>
-#include <ember/physics/chemistry/reaction_model.h>
+#include <ember/kinetics/point_reactors.h>
+#include <ember/kinetics/reaction_model.h>
 
 #include <cmath>
 #include <cstdio>

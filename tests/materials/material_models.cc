@@ -9,6 +9,7 @@
 #include <ember/base/scene.h>
 #include <ember/materials/drucker_prager.h>
 #include <ember/materials/j2_plasticity.h>
+#include <ember/materials/material_description.h>
 #include <ember/materials/material_point_driver.h>
 #include <ember/materials/neo_hookean.h>
 
@@ -233,22 +234,20 @@ namespace
       }
   }
 
-  /** create_material() on a scene holding @p lines inside Mechanics/Material, or the InputError's message. */
+  /** The mechanical model of a scene holding @p lines in its Material section, or the InputError's message. */
   std::string
   build(const std::string &lines, std::unique_ptr<MaterialModel> *model = nullptr)
   {
     {
       std::ofstream prm("material.prm");
-      prm << "subsection Mechanics\n  subsection Material\n" << lines << "  end\nend\n";
+      prm << "subsection Material\n  set Density = 1860\n" << lines << "end\n";
     }
     dealii::ParameterHandler parameters;
-    parameters.enter_subsection("Mechanics");
-    declare_material_parameters(parameters);
-    parameters.leave_subsection();
+    MaterialDescription::declare_parameters(parameters);
     try
       {
         const Scene scene(parameters, "material.prm", {});
-        auto        built = create_material(scene);
+        auto        built = MaterialDescription(scene).create_mechanical_model();
         const std::string description =
           built->name() + ", " + std::to_string(built->n_state_variables()) + " state variables, plastic strain at " +
           std::to_string(built->plastic_strain_index()) + ", density " + std::to_string(built->density());
@@ -289,6 +288,25 @@ namespace
         const std::string message = build(lines);
         std::printf("%s\n", message.c_str());
         check(message.rfind("InputError: material.prm:", 0) == 0, "  rejected, naming file and line");
+      }
+
+    // A model no one registered is refused by name, not replaced by another.
+    {
+      std::ofstream prm("material.prm");
+      prm << "subsection Material\nend\n";
+    }
+    dealii::ParameterHandler parameters;
+    MaterialDescription::declare_parameters(parameters);
+    const Scene scene(parameters, "material.prm", {});
+    try
+      {
+        create_material_model("viscoscram-draft", scene, "Material", 1860);
+        check(false, "an unknown model is refused");
+      }
+    catch (const InputError &e)
+      {
+        std::printf("InputError: %s\n", e.what());
+        check(std::string(e.what()).find("viscoscram-draft") != std::string::npos, "an unknown model is refused by name");
       }
 
     // The parameters reach the model: a built J2 model yields where its

@@ -64,10 +64,12 @@ main()
   check(std::abs(s3 - 0.4) < 1e-12, "3d: smallest stretch of R diag(1.3, 0.9, 0.4) is 0.4");
 
   // Nearly undeformed points, F = I + G with |G| from 1e-8 down to 1e-16 (the
-  // material ahead of a wave): C = F^T F is nearly isotropic, and
-  // dealii::eigenvalues' discriminant tr^2 - 4 det, the difference of two
-  // numbers near 4, can come out negative by round-off.
-  unsigned int nan_from_deal_ii = 0, wrong_here = 0;
+  // material ahead of a wave): C = F^T F is nearly isotropic, and the
+  // characteristic polynomial's discriminant tr^2 - 4 det, the difference of
+  // two numbers near 4, comes out negative by round-off in some of them (its
+  // square root, the textbook formula's, would be NaN: the hazard the helper
+  // avoids, whatever a library does with such C).
+  unsigned int negative_discriminant = 0, wrong_here = 0;
   for (int k = 0; k < 4000; ++k)
     {
       const double scale = std::pow(10.0, -8.0 - 8.0 * (k % 97) / 96.0);
@@ -81,9 +83,9 @@ main()
         for (unsigned int j = i; j < 2; ++j)
           for (unsigned int m = 0; m < 2; ++m)
             C[i][j] += F[m][i] * F[m][j];
-      const auto lambda = dealii::eigenvalues(C);
-      if (!std::isfinite(lambda[1]))
-        ++nan_from_deal_ii;
+      const double trace = C[0][0] + C[1][1];
+      if (trace * trace - 4 * (C[0][0] * C[1][1] - C[0][1] * C[0][1]) < 0)
+        ++negative_discriminant;
       // Reference: the smaller singular value of the 2x2 block, from
       // sigma_min = |det| / sigma_max with sigma_max^2 the larger root,
       // in the cancellation-free form.
@@ -95,8 +97,8 @@ main()
       if (!(std::abs(s - exact) < 1e-12))
         ++wrong_here;
     }
-  check(nan_from_deal_ii > 0,
-        "nearly undeformed F, 4000 cases: dealii::eigenvalues gives NaN in some (the round-off the helper guards against)");
+  check(negative_discriminant > 0,
+        "nearly undeformed F, 4000 cases: tr(C)^2 - 4 det(C) < 0 by round-off in some (the hazard the helper guards against)");
   check(wrong_here == 0, "  smallest_principal_stretch is finite and equals the smaller stretch to 1e-12 in all");
 
   // Embedded gradients: plane strain keeps F_33 = 1, axisymmetry gives the hoop stretch.

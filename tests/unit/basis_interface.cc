@@ -1,8 +1,14 @@
-// The contract of Basis<dim> as the weak forms use it, checked on the FE basis:
-// at every quadrature point the shape values sum to one and the gradients to
-// zero (partition of unity), the reconstructed field of interpolated linear
-// data is that linear function with its gradient, face normals are unit and
-// outward, and the quadrature weights add up to the domain's measure.
+// The contract of Basis<dim> as the weak forms use it, checked on every
+// implementation, FE and CRK (Gauss and VCI, regular and jittered particles,
+// Euclidean and graph distances): at every quadrature point the shape values
+// sum to one and the gradients to zero (partition of unity), the
+// reconstructed field of data that is linear is that linear function with its
+// gradient (CRK: the particles' values of it, which a linear basis
+// reproduces), face normals are unit and outward, and the quadrature weights
+// add up to the domain's measure. Also the discrete divergence identity
+//   int grad~v_i dV = int_G v_i n dS
+// of the test functions as assembled: exact for FE, exact with VCI, and the
+// error VCI removes for CRK with plain Gauss quadrature.
 // Also: the summary.json writer and the parameter-path helper.
 
 #include <deal.II/base/mpi.h>
@@ -24,7 +30,10 @@ using namespace ember;
 
 template <int dim>
 void
-check_basis(const std::string &generator, const std::string &arguments, const unsigned int degree)
+check_basis(const std::string &generator,
+            const std::string &arguments,
+            const std::string &discretization,
+            const std::string &label = "")
 {
   // One rank writes the scene, then all read it.
   if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
@@ -32,8 +41,7 @@ check_basis(const std::string &generator, const std::string &arguments, const un
     std::ofstream prm("scene.prm");
     prm << "set Dimension = " << dim << "\nsubsection Geometry\n  set Generator = " << generator
         << "\n  set Generator arguments = " << arguments
-        << "\n  set Global refinement = 2\nend\nsubsection Discretization\n  set FE degree = "
-        << degree << "\nend\n";
+        << "\n  set Global refinement = 2\nend\nsubsection Discretization\n" << discretization << "end\n";
   }
   MPI_Barrier(MPI_COMM_WORLD);
   dealii::ParameterHandler prm;
@@ -66,6 +74,8 @@ check_basis(const std::string &generator, const std::string &arguments, const un
   double         unity = 0, gradient_sum = 0, value_error = 0, gradient_error = 0, measure = 0;
   double         normal_error = 0, outward = 1;
   ShapeData<dim> data;
+  // int grad~v_i dV - int_G v_i n dS, per unknown and direction.
+  std::vector<double> divergence_identity(basis->n_dofs() * dim, 0.0);
   for (const auto &cell : domain.triangulation().active_cell_iterators())
     if (cell->is_locally_owned())
       {
@@ -87,6 +97,9 @@ check_basis(const std::string &generator, const std::string &arguments, const un
             value_error    = std::max(value_error, std::abs(u - linear.value(data.points[q], 0)));
             gradient_error = std::max(gradient_error, (grad_u - slope).norm());
             measure += data.JxW[q];
+            for (unsigned int i = 0; i < data.n_dofs(); ++i)
+              for (unsigned int d = 0; d < dim; ++d)
+                divergence_identity[data.dof_indices[i] * dim + d] += data.test_gradient(i, q)[d] * data.JxW[q];
           }
         for (unsigned int f = 0; f < cell->n_faces(); ++f)
           if (cell->face(f)->at_boundary())
@@ -97,10 +110,18 @@ check_basis(const std::string &generator, const std::string &arguments, const un
                   normal_error = std::max(normal_error, std::abs(data.normals[q].norm() - 1));
                   // Outward: the normal points away from the cell's centre.
                   outward = std::min(outward, data.normals[q] * (data.points[q] - cell->center()));
+                  for (unsigned int i = 0; i < data.n_dofs(); ++i)
+                    for (unsigned int d = 0; d < dim; ++d)
+                      divergence_identity[data.dof_indices[i] * dim + d] -=
+                        data.values(i, q) * data.normals[q][d] * data.JxW[q];
                 }
             }
       }
   const MPI_Comm comm = MPI_COMM_WORLD;
+  dealii::Utilities::MPI::sum(divergence_identity, comm, divergence_identity);
+  double identity_error = 0;
+  for (const double e : divergence_identity)
+    identity_error = std::max(identity_error, std::abs(e));
   const auto report = [&](const char *what, const double local, const bool maximum) {
     const double global = maximum ? dealii::Utilities::MPI::max(local, comm) :
                                     dealii::Utilities::MPI::sum(local, comm);
@@ -109,7 +130,7 @@ check_basis(const std::string &generator, const std::string &arguments, const un
                 << std::setprecision(3) << (std::abs(global) < 1e-12 ? 0.0 : global) << "\n";
   };
   if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
-    std::cout << dim << "d " << generator << ", " << basis->description() << ":\n";
+    std::cout << dim << "d " << generator << label << ", " << basis->description() << ":\n";
   report("max |sum_i phi_i - 1|", unity, true);
   report("max |sum_i grad phi_i|", gradient_sum, true);
   report("max |u_h - u| (linear u)", value_error, true);
@@ -117,6 +138,7 @@ check_basis(const std::string &generator, const std::string &arguments, const un
   report("max ||n| - 1| on faces", normal_error, true);
   report("min n . (x - cell centre) > 0", dealii::Utilities::MPI::min(outward, comm) > 0 ? 1.0 : 0.0, true);
   report("sum of JxW (domain measure)", measure, false);
+  report("max |int grad~v_i - int_G v_i n|", identity_error, true);
 }
 
 int
@@ -125,9 +147,24 @@ main(int argc, char **argv)
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   const bool root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
 
-  check_basis<2>("hyper_cube", "0 : 2 : false", 1); // measure 4
-  check_basis<2>("hyper_ball", "0, 0 : 1 : false", 2); // measure close to pi
-  check_basis<3>("hyper_cube", "0 : 1 : false", 2); // measure 1
+  const std::string crk_linear = "  set Method = crk\n";
+  const std::string vci        = "  subsection CRK\n    set Integration = vci\n  end\n";
+  check_basis<2>("hyper_cube", "0 : 2 : false", "  set FE degree = 1\n"); // measure 4
+  check_basis<2>("hyper_ball", "0, 0 : 1 : false", "  set FE degree = 2\n"); // measure close to pi
+  check_basis<3>("hyper_cube", "0 : 1 : false", "  set FE degree = 2\n"); // measure 1
+  check_basis<2>("hyper_cube", "0 : 2 : false", crk_linear);
+  check_basis<2>("hyper_cube", "0 : 2 : false", crk_linear + vci);
+  check_basis<2>("hyper_cube",
+                 "0 : 2 : false",
+                 crk_linear + "  subsection CRK\n    set Integration = vci\n    set Jitter = 0.3\n  end\n",
+                 " (particles jittered by 0.3 h)");
+  check_basis<2>("hyper_ball",
+                 "0, 0 : 1 : false",
+                 crk_linear + "  subsection CRK\n    set Basis degree = 2\n    set Integration = vci\n  end\n");
+  check_basis<2>("hyper_L",
+                 "-1 : 1 : false",
+                 crk_linear + "  subsection CRK\n    set Kernel distance = graph\n    set Integration = vci\n  end\n");
+  check_basis<3>("hyper_cube", "0 : 1 : false", crk_linear);
 
   if (root)
     {

@@ -103,7 +103,7 @@ if not args.only_ranks:
                 ("strang", 2, 1e-6), ("strang", 1, 1e-6)]
     for coupling, step, rtol in variants:
         _, s, wall = run(f"disk_{coupling}_{step}_{rtol:g}", disk,
-                         [f"Chemistry/Coupling={coupling}", f"Time/Time step={step}",
+                         [f"Coupling/Heat and chemistry/Scheme={coupling}", f"Time/Time step={step}",
                           f"Chemistry/ARKODE/Relative tolerance={rtol}", f"Chemistry/ARKODE/Absolute tolerance={rtol * 1e-2}"])
         t = s["results"]["ignition_time"]
         lines.append(f"| {coupling} | {step} | {rtol:g} | {t:.4f} | {abs(t - t_ref) / t_ref:.2e} | {wall:.2f} | "
@@ -120,7 +120,7 @@ if not args.skip_ranks:
     for ranks in (1, 2):
         _, s, wall = run(f"crk_disk_r{args.crk_refinement}_{ranks}", disk,
                          ["Discretization/Method=crk", f"Geometry/Global refinement={args.crk_refinement}",
-                          "Chemistry/Coupling=strang", "Time/Time step=2", "Time/End time=200",
+                          "Coupling/Heat and chemistry/Scheme=strang", "Time/Time step=2", "Time/End time=200",
                           "Heat/Linear solver/Solver=mumps"], ranks)
         timers = s["timers"]
         conduction = sum(v for k, v in timers.items() if k.startswith("heat:"))

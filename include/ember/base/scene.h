@@ -1,6 +1,8 @@
 #pragma once
 
 #include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/point.h>
+#include <deal.II/base/tensor.h>
 
 #include <map>
 #include <string>
@@ -58,11 +60,32 @@ namespace ember
     get_list(const std::string &path, const std::string &separator = ",") const;
 
     /**
+     * A vector of @p dim numbers from a comma-separated list (its pattern
+     * has 2 or 3): the first dim of them; fewer is an InputError.
+     */
+    template <int dim>
+    dealii::Tensor<1, dim>
+    get_vector(const std::string &path) const;
+
+    /** Points separated by ';', each @p dim comma-separated coordinates. */
+    template <int dim>
+    std::vector<dealii::Point<dim>>
+    get_points(const std::string &path) const;
+
+    /**
      * A file named by a parameter: relative paths are taken relative to the
      * scene file's folder, so scenes can be run from anywhere.
      */
     std::string
     get_path(const std::string &path) const;
+
+    /** Whether the scene file or a --set gives @p path (rather than its default). */
+    bool
+    is_set(const std::string &path) const;
+
+    /** The first path the scene gives that starts with @p prefix ("" if none). */
+    std::string
+    first_set_under(const std::string &prefix) const;
 
     /** "scene.prm:12: Heat/Conductivity = -1" (or "--set Heat/Conductivity=-1"). */
     std::string
@@ -84,9 +107,16 @@ namespace ember
     std::string                                      scene_file;
     std::vector<std::pair<std::string, std::string>> command_line_overrides;
     std::map<std::string, std::string> origin_of_path;
+    std::map<unsigned long, std::string> path_at_line;
 
     void
     record_line_numbers();
+    /** deal.II's message about the scene file, with the file, line, path and what is allowed. */
+    std::string
+    explain_parse_error(const std::string &message) const;
+    /** ": it moved to ..." for a parameter of older scenes that has a new place, else "". */
+    static std::string
+    moved_to(const std::string &path);
   };
 
   /** Split "A/B/Name" into {"A","B"} and "Name". */

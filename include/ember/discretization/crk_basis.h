@@ -128,17 +128,22 @@ namespace ember
 
     /** VCI coefficients: eta(I)[k * dim + j]. */
     std::vector<std::vector<double>> eta;
-    /** Windows phi_I at the points of the last evaluation (VCI only). */
-    mutable dealii::Table<2, double> window_values;
     unsigned int                     n_vci_monomials = 0;
 
     /** Output of u^h at the mesh vertices. */
     mutable dealii::DoFHandler<dim>                          output_dofs;
     mutable dealii::PETScWrappers::MPI::Vector               output_values;
 
-    /** Fill @p data at the points of @p values (reinit'ed on @p cell). */
+    /**
+     * Fill @p data at the points of @p values (reinit'ed on @p cell), and,
+     * when @p windows is given, the windows phi_I there (what VCI weighs its
+     * identities with).
+     */
     void
-    evaluate(const cell_iterator &cell, const dealii::FEValuesBase<dim> &values, ShapeData<dim> &data) const;
+    evaluate(const cell_iterator &            cell,
+             const dealii::FEValuesBase<dim> &values,
+             ShapeData<dim> &                 data,
+             dealii::Table<2, double> *       windows = nullptr) const;
 
     void
     compute_vci_corrections();

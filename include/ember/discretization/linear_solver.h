@@ -29,7 +29,10 @@ namespace ember
     LinearSolver(const Scene &scene, const std::string &section, MPI_Comm mpi_communicator);
 
     /**
-     * Solve A x = b. Call with @p matrix_changed true whenever A differs from
+     * Solve A x = b, @p x holding the initial guess (the current state):
+     * an iterative solver iterates on the correction to it until the
+     * residual is Relative tolerance times the initial residual. Call with
+     * @p matrix_changed true whenever A differs from
      * the previous call, so the preconditioner or factorization is rebuilt.
      * Returns the number of iterations (1 for MUMPS). A solve that does not
      * reach the tolerance throws RunError naming the physics and the remedy.

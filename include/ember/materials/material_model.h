@@ -56,7 +56,7 @@ namespace ember
   public:
     virtual ~MaterialModel() = default;
 
-    /** The value of Mechanics/Material/Model ("neo-hookean", "j2", "drucker-prager"). */
+    /** The value of Material/Model ("neo-hookean", "j2", "drucker-prager"). */
     virtual std::string
     name() const = 0;
 
@@ -90,17 +90,28 @@ namespace ember
   };
 
   /**
-   * Declare the Material subsection (called with @p prm inside the physics'
-   * own section, so the parameters are "Mechanics/Material/...").
+   * Declare the mechanical model's parameters (Model, elastic constants, the
+   * J2 and Drucker-Prager subsections) in the current subsection: the
+   * Material section, beside the density they share with the other physics.
    */
   void
-  declare_material_parameters(dealii::ParameterHandler &prm);
+  declare_mechanical_model_parameters(dealii::ParameterHandler &prm);
 
   /**
-   * The model the scene asks for under @p section (default
-   * "Mechanics/Material"), every parameter checked (Scene::fail names the
-   * one at fault).
+   * The model the scene names at @p section/Model, of reference density
+   * @p density, every parameter checked (Scene::fail names the one at fault).
    */
   std::unique_ptr<MaterialModel>
-  create_material(const Scene &scene, const std::string &section = "Mechanics/Material");
+  create_material(const Scene &scene, const std::string &section, double density);
+
+  /**
+   * The model called @p model, with its parameters read under @p section;
+   * a name no model registers is an InputError that lists the known ones.
+   */
+  std::unique_ptr<MaterialModel>
+  create_material_model(const std::string &model, const Scene &scene, const std::string &section, double density);
+
+  /** The names of the known mechanical models, separated by '|' (the pattern of Material/Model). */
+  std::string
+  material_model_names();
 } // namespace ember

@@ -2,13 +2,13 @@
 
 #include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/function.h>
-#include <deal.II/base/point.h>
 #include <deal.II/base/timer.h>
 #include <deal.II/numerics/data_out.h>
 
 #include <ember/base/json_writer.h>
 #include <ember/verification/error_norms.h>
 
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -16,26 +16,72 @@
 namespace ember
 {
   class Scene;
+  class MaterialDescription;
+  class FieldStore;
   template <int dim>
   class Domain;
+  template <int dim>
+  class Discretization;
+  template <int dim>
+  class Probes;
 
-  /** What the simulation hands every physics it builds. */
+  /** What the simulation hands every physics and coupling it builds. */
   template <int dim>
   struct SimulationContext
   {
     const Scene &               scene;
     const Domain<dim> &         domain;
+    /** The body's one material description (density, specific heat, ...). */
+    const MaterialDescription & material;
+    /** The scene's one basis and quadrature, built before setup() when some physics needs it. */
+    Discretization<dim> &       discretization;
+    /** Where physics publish what they solve for and find what others do. */
+    FieldStore &                fields;
     dealii::ConditionalOStream &log;
     dealii::TimerOutput &       timer;
     std::string                 output_directory;
+    /** The fields the other enabled physics provide (a physics may run differently with them). */
+    std::set<std::string> fields_of_others;
+
+    /** Whether another enabled physics provides @p field. */
+    bool
+    others_provide(const std::string &field) const
+    {
+      return fields_of_others.count(field) > 0;
+    }
+  };
+
+  /** A field a physics cannot run without, and why (the message when no enabled physics provides it). */
+  struct FieldRequirement
+  {
+    std::string field;
+    std::string reason;
   };
 
   /**
-   * One physics of a scene (heat conduction, chemistry, mechanics, ...). The
-   * simulation constructs only the physics the scene enables, calls setup()
-   * once, then either solve_steady() or initialize() and advance() over the
-   * clock. Timer sections are named "<name>: <what>" so the timing summary
-   * shows which physics did the work.
+   * How a physics advances over a step; it orders the time scheme. Explicit
+   * dynamics comes first (its sub-steps release heat over the step), then
+   * implicit fields (conduction spreads that heat), then local stiff systems
+   * (point chemistry, which so reacts at the step's last temperature).
+   */
+  enum class StepKind
+  {
+    explicit_dynamics,
+    implicit_field,
+    local_reactions
+  };
+
+  /**
+   * One physics of a scene (heat conduction, chemistry, mechanics, ...). It
+   * advances its own equations only and never knows another physics: what it
+   * exchanges goes through the FieldStore, and what joins two physics is a
+   * Coupling. The simulation constructs only the physics the scene enables,
+   * builds the shared basis, calls setup() on each, then connect(), and runs
+   * the time scheme. Timer sections are named "<name>: <what>".
+   *
+   * A physics class also has two static members the registry reads before
+   * anything is built: provided_fields() (names from fields::) and
+   * required_fields(fields_of_others), the fields it cannot run without.
    */
   template <int dim>
   class Physics
@@ -47,36 +93,47 @@ namespace ember
     virtual std::string
     name() const = 0;
 
-    /** Fields this physics provides to others ("temperature"). */
-    virtual std::vector<std::string>
-    provided_fields() const
+    /** Whether it needs the scene's basis (fields on the mesh); a uniform adiabatic reactor does not. */
+    virtual bool
+    needs_basis() const
     {
-      return {};
-    }
-    /** Fields this physics cannot run without. */
-    virtual std::vector<std::string>
-    required_fields() const
-    {
-      return {};
+      return true;
     }
 
-    /** Build the basis, distribute unknowns, allocate matrices and vectors. */
+    /** Whether it evaluates every cell's shapes at every sub-step (then the scene keeps them). */
+    virtual bool
+    keeps_shapes() const
+    {
+      return false;
+    }
+
+    /** Distribute unknowns, allocate matrices, vectors and point state (the basis is built). */
     virtual void
     setup() = 0;
 
-    /**
-     * Find the physics this one couples to among all that were built and set
-     * up (chemistry finds heat). Called once, after every setup().
-     */
+    /** Publish what it provides in the field store; after every setup(). */
     virtual void
-    connect(const std::vector<Physics<dim> *> & /*all*/)
+    publish()
+    {}
+
+    /** Look up in the field store what it reads; after every publish(). */
+    virtual void
+    connect()
     {}
 
     /** Whether the physics evolves in time (false: one steady solve). */
     virtual bool
     is_transient() const = 0;
 
-    /** Set the state at the start time. */
+    /** How it advances over a step (orders the time scheme). */
+    virtual StepKind
+    step_kind() const = 0;
+
+    /** What advance() does, in a few words, for the time scheme printed at the start. */
+    virtual std::string
+    describe_step() const = 0;
+
+    /** Set the state at the start time (the fields it reads are already initialized). */
     virtual void
     initialize(double /*start_time*/)
     {}
@@ -86,9 +143,17 @@ namespace ember
     solve_steady()
     {}
 
-    /** Advance the state from @p time to @p time + @p time_step. */
+    /** Advance its own equations from @p time to @p time + @p time_step. */
     virtual void
     advance(double /*time*/, double /*time_step*/)
+    {}
+
+    /**
+     * Every stage of the step [@p old_time, @p new_time] is done: read what
+     * others changed, check stop criteria.
+     */
+    virtual void
+    end_step(double /*old_time*/, double /*new_time*/)
     {}
 
     /** Whether the run should end now (an ignition criterion was met). */
@@ -114,10 +179,11 @@ namespace ember
 
     /**
      * Monitored values for the time series: name and value pairs, the same
-     * on every rank (values at @p points and field statistics).
+     * on every rank (values at the @p probes, null without a mesh basis, and
+     * field statistics).
      */
     virtual std::vector<std::pair<std::string, double>>
-    monitored_values(const std::vector<dealii::Point<dim>> & /*points*/) const
+    monitored_values(const Probes<dim> * /*probes*/) const
     {
       return {};
     }

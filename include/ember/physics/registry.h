@@ -7,7 +7,9 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
+#include <vector>
 
 namespace ember
 {
@@ -17,8 +19,9 @@ namespace ember
    *
    *   EMBER_REGISTER_PHYSICS(HeatConduction, "heat", "Heat conduction ...");
    *
-   * where HeatConduction<dim> has a static declare_parameters(ParameterHandler&)
-   * and a constructor taking a SimulationContext<dim>.
+   * where HeatConduction<dim> has static declare_parameters(ParameterHandler&),
+   * provided_fields() and required_fields(fields_of_others), and a
+   * constructor taking a SimulationContext<dim>.
    */
   class PhysicsRegistry
   {
@@ -30,8 +33,12 @@ namespace ember
     {
       std::string                                      description;
       std::function<void(dealii::ParameterHandler &)> declare_parameters;
-      Factory<2>                                       create_2d;
-      Factory<3>                                       create_3d;
+      /** The fields it publishes (names from fields::). */
+      std::vector<std::string> provided_fields;
+      /** The fields it cannot run without, given those the other enabled physics provide. */
+      std::function<std::vector<FieldRequirement>(const std::set<std::string> &)> required_fields;
+      Factory<2>                                                                     create_2d;
+      Factory<3>                                                                     create_3d;
     };
 
     static PhysicsRegistry &
@@ -43,9 +50,13 @@ namespace ember
     const std::map<std::string, Entry> &
     entries() const;
 
-    /** Comma-separated names, for messages. */
+    /** The names, separated by @p separator (", " for messages, "|" for a pattern). */
     std::string
-    names() const;
+    names(const std::string &separator = ", ") const;
+
+    /** The registered physics that provide @p field, comma-separated ("" if none). */
+    std::string
+    providers_of(const std::string &field) const;
 
     /** Declare every registered physics' parameters. */
     void
@@ -68,6 +79,8 @@ namespace ember
       PhysicsRegistry::Entry entry;
       entry.description        = description;
       entry.declare_parameters = &PhysicsClass<2>::declare_parameters;
+      entry.provided_fields    = PhysicsClass<2>::provided_fields();
+      entry.required_fields    = &PhysicsClass<2>::required_fields;
       entry.create_2d          = [](const SimulationContext<2> &c) {
         return std::unique_ptr<Physics<2>>(new PhysicsClass<2>(c));
       };

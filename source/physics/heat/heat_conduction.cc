@@ -1,15 +1,19 @@
-#include <deal.II/base/quadrature_lib.h>
-#include <deal.II/grid/grid_tools.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
-#include <deal.II/lac/full_matrix.h>
 #include <deal.II/lac/sparsity_tools.h>
-#include <deal.II/lac/vector.h>
 
 #include <ember/base/function_expression.h>
 #include <ember/base/input_error.h>
+#include <ember/base/patterns.h>
 #include <ember/base/scene.h>
-#include <ember/discretization/quadrature_point_state.h>
+#include <ember/discretization/discretization.h>
+#include <ember/discretization/linear_solver.h>
+#include <ember/discretization/local_field.h>
+#include <ember/fields/field_store.h>
+#include <ember/fields/point_heat_source.h>
+#include <ember/fields/thermal_field.h>
 #include <ember/geometry/domain.h>
+#include <ember/io/probes.h>
+#include <ember/materials/material_description.h>
 #include <ember/physics/heat/heat_conduction.h>
 #include <ember/physics/registry.h>
 
@@ -28,31 +32,32 @@ namespace ember
     using dealii::Patterns::Selection;
 
     prm.enter_subsection("Heat");
-    prm.declare_entry("Density", "1", Double(), "Mass density rho (kg/m^3); must be positive.");
-    prm.declare_entry("Specific heat", "1", Double(), "Specific heat capacity c (J/(kg K)); must be positive.");
-    prm.declare_entry("Conductivity", "1", Double(), "Thermal conductivity k (W/(m K)); must be positive.");
     prm.declare_entry("Time integration",
                       "steady",
                       Selection("steady|backward euler|crank nicolson"),
                       "steady: solve -div(k grad T) = q once; backward euler (first order, "
-                      "L-stable) or crank nicolson (second order) over the Time section's clock.");
+                      "L-stable) or crank nicolson (second order) over the Time section's clock. "
+                      "rho, c and k are the Material section's.");
     prm.declare_entry("Source", "0", Anything(), "Volumetric heat source q(x, t) (W/m^3).");
     prm.declare_entry("Initial temperature", "0", Anything(), "Temperature T(x, 0) of a transient run (K).");
     prm.declare_entry("Fixed temperature boundaries",
                       "",
-                      Anything(),
+                      Patterns::boundaries(),
                       "Boundaries (names, ids or all) where T is prescribed.");
     prm.declare_entry("Fixed temperature", "0", Anything(), "Prescribed boundary temperature T_D(x, t) (K).");
-    prm.declare_entry("Heat flux boundaries", "", Anything(), "Boundaries where the heat flux is prescribed.");
+    prm.declare_entry("Heat flux boundaries",
+                      "",
+                      Patterns::boundaries(),
+                      "Boundaries where the heat flux is prescribed.");
     prm.declare_entry("Heat flux",
                       "0",
                       Anything(),
                       "Heat flux into the body g(x, t) = k grad T . n (W/m^2), n the outward normal.");
     prm.declare_entry("Convective boundaries",
                       "",
-                      Anything(),
+                      Patterns::boundaries(),
                       "Boundaries that exchange heat with the surroundings, k grad T . n = h (T_inf - T).");
-    prm.declare_entry("Heat transfer coefficient", "0", Double(), "h (W/(m^2 K)) of the convective boundaries.");
+    prm.declare_entry("Heat transfer coefficient", "0", Double(0), "h (W/(m^2 K)) of the convective boundaries.");
     prm.declare_entry("Ambient temperature", "0", Anything(), "T_inf(x, t) of the convective boundaries (K).");
     prm.declare_entry("Dirichlet method",
                       "automatic",
@@ -61,7 +66,7 @@ namespace ember
                       "for bases that do not interpolate), or force strong or nitsche.");
     prm.declare_entry("Nitsche penalty",
                       "100",
-                      Double(),
+                      Patterns::Positive(),
                       "beta in the Nitsche penalty beta k / h; must be large enough for coercivity "
                       "(tens to hundreds).");
     LinearSolver::declare_parameters(prm);
@@ -69,17 +74,30 @@ namespace ember
   }
 
   template <int dim>
+  std::vector<std::string>
+  HeatConduction<dim>::provided_fields()
+  {
+    return {fields::temperature, fields::heat_operator};
+  }
+
+  template <int dim>
+  std::vector<FieldRequirement>
+  HeatConduction<dim>::required_fields(const std::set<std::string> &)
+  {
+    return {};
+  }
+
+  template <int dim>
   HeatConduction<dim>::HeatConduction(const SimulationContext<dim> &context)
     : context(context)
   {
     const Scene &scene = context.scene;
-    density            = scene.get_positive_double("Heat/Density");
-    specific_heat      = scene.get_positive_double("Heat/Specific heat");
-    conductivity       = scene.get_positive_double("Heat/Conductivity");
+    conductivity       = context.material.conductivity();
     time_integration   = scene.get("Heat/Time integration");
     theta              = time_integration == "crank nicolson" ? 0.5 : 1.0;
 
     source                    = parse_function<dim>(scene, "Heat/Source");
+    has_source                = trim(scene.get("Heat/Source")) != "0";
     initial_temperature       = parse_function<dim>(scene, "Heat/Initial temperature");
     fixed_temperature         = parse_function<dim>(scene, "Heat/Fixed temperature");
     heat_flux                 = parse_function<dim>(scene, "Heat/Heat flux");
@@ -99,17 +117,13 @@ namespace ember
   }
 
   template <int dim>
+  HeatConduction<dim>::~HeatConduction() = default;
+
+  template <int dim>
   std::string
   HeatConduction<dim>::name() const
   {
     return "heat";
-  }
-
-  template <int dim>
-  std::vector<std::string>
-  HeatConduction<dim>::provided_fields() const
-  {
-    return {"temperature"};
   }
 
   template <int dim>
@@ -120,52 +134,82 @@ namespace ember
   }
 
   template <int dim>
+  StepKind
+  HeatConduction<dim>::step_kind() const
+  {
+    return StepKind::implicit_field;
+  }
+
+  template <int dim>
+  std::string
+  HeatConduction<dim>::describe_step() const
+  {
+    if (!is_transient())
+      return "steady conduction, one linear solve (Newton's method with a temperature-dependent source)";
+    return std::string(time_integration == "crank nicolson" ? "Crank-Nicolson" : "backward Euler") +
+           " conduction, one linear solve";
+  }
+
+  template <int dim>
   void
   HeatConduction<dim>::setup()
   {
     dealii::TimerOutput::Scope scope(context.timer, "heat: setup");
-    const MPI_Comm             comm = context.domain.communicator();
+    const MPI_Comm             comm  = context.domain.communicator();
+    const Basis<dim> &         basis = context.discretization.basis();
 
-    basis = create_basis(context.scene, context.domain);
     const std::string method = context.scene.get("Heat/Dirichlet method");
-    if (method == "strong" && !basis->interpolates())
+    if (method == "strong" && !basis.interpolates())
       context.scene.fail("Heat/Dirichlet method",
-                         "strong imposition needs an interpolating basis; " + basis->method() +
-                           " needs nitsche");
-    use_nitsche = method == "nitsche" || (method == "automatic" && !basis->interpolates());
+                         "strong imposition needs an interpolating basis; " + basis.method() + " needs nitsche");
+    use_nitsche = method == "nitsche" || (method == "automatic" && !basis.interpolates());
 
     const dealii::Functions::ZeroFunction<dim> zero;
-    basis->make_constraints(use_nitsche ? std::set<dealii::types::boundary_id>() : fixed_ids,
-                            zero,
-                            constraints);
-    homogeneous_constraints.copy_from(constraints);
+    basis.make_constraints(use_nitsche ? std::set<dealii::types::boundary_id>() : fixed_ids, zero, field_constraints);
+    homogeneous_constraints.copy_from(field_constraints);
 
     // The sparsity comes from the same per-cell unknown lists the assembly
     // uses, so it is right for any basis.
-    sparsity_pattern.reinit(basis->locally_relevant_dofs().size(),
-                            basis->locally_relevant_dofs().size(),
-                            basis->locally_relevant_dofs());
-    dealii::DynamicSparsityPattern &dsp = sparsity_pattern;
-    ShapeData<dim>                 data;
+    sparsity_pattern.reinit(basis.locally_relevant_dofs().size(),
+                            basis.locally_relevant_dofs().size(),
+                            basis.locally_relevant_dofs());
+    ShapeData<dim> scratch;
     for (const auto &cell : context.domain.triangulation().active_cell_iterators())
       if (cell->is_locally_owned())
-        {
-          basis->reinit(cell, data);
-          constraints.add_entries_local_to_global(data.dof_indices, dsp, false);
-        }
-    dealii::SparsityTools::distribute_sparsity_pattern(dsp,
-                                                       basis->locally_owned_dofs(),
+        field_constraints.add_entries_local_to_global(context.discretization.shapes().cell(cell, scratch).dof_indices,
+                                                      sparsity_pattern,
+                                                      false);
+    dealii::SparsityTools::distribute_sparsity_pattern(sparsity_pattern,
+                                                       basis.locally_owned_dofs(),
                                                        comm,
-                                                       basis->locally_relevant_dofs());
-    system_matrix.reinit(basis->locally_owned_dofs(), basis->locally_owned_dofs(), dsp, comm);
-    system_rhs.reinit(basis->locally_owned_dofs(), comm);
-    solution.reinit(basis->locally_owned_dofs(), comm);
-    ghosted.reinit(basis->locally_owned_dofs(), basis->locally_relevant_dofs(), comm);
+                                                       basis.locally_relevant_dofs());
+    system_matrix.reinit(basis.locally_owned_dofs(), basis.locally_owned_dofs(), sparsity_pattern, comm);
+    system_rhs.reinit(basis.locally_owned_dofs(), comm);
+    solution.reinit(basis.locally_owned_dofs(), comm);
     matrix_time_step = -1;
 
-    context.log << "  heat: " << basis->description() << (use_nitsche ? ", Nitsche boundary" : "")
-                << ", " << time_integration << ", linear solver " << linear_solver->type()
-                << std::endl;
+    temperature = std::make_unique<ThermalField<dim>>(context.discretization,
+                                                      context.domain,
+                                                      context.material.volumetric_heat_capacity(),
+                                                      context.scene,
+                                                      context.timer);
+    temperature->attach(field_constraints, homogeneous_constraints, sparsity_pattern);
+    // Heat leaves or enters through fixed temperatures and convection
+    // without being booked: the energy ledger then does not close the account.
+    if (!fixed_ids.empty() || !convective_ids.empty())
+      temperature->note_unbooked("fixed-temperature or convective boundaries exchange heat");
+    temperature->set_evolves_in_time(is_transient());
+
+    context.log << "  heat: " << time_integration << (use_nitsche ? ", Nitsche boundary" : "")
+                << ", linear solver " << linear_solver->type() << std::endl;
+  }
+
+  template <int dim>
+  void
+  HeatConduction<dim>::publish()
+  {
+    context.fields.publish(fields::temperature, *temperature, name());
+    context.fields.template publish<ThermalOperator<dim>>(fields::heat_operator, *this, name());
   }
 
   template <int dim>
@@ -173,16 +217,20 @@ namespace ember
   HeatConduction<dim>::initialize(const double start_time)
   {
     initial_temperature->set_time(start_time);
-    basis->interpolate(*initial_temperature, solution);
-    ghosted = solution;
+    context.discretization.basis().interpolate(*initial_temperature, solution);
+    temperature->set_initial(solution);
   }
 
   template <int dim>
   void
   HeatConduction<dim>::solve_steady()
   {
-    if (driven_by_other)
-      return;
+    point_source = context.fields.template find<PointHeatSource<dim>>(fields::heat_source, name());
+    if (point_source != nullptr)
+      {
+        solve_steady_newton(40);
+        return;
+      }
     const double t = context.scene.get_double("Time/Start time");
     solve_step(t, t, 0);
   }
@@ -191,42 +239,26 @@ namespace ember
   void
   HeatConduction<dim>::advance(const double time, const double time_step)
   {
-    if (!driven_by_other)
-      solve_step(time, time + time_step, time_step);
-  }
-
-  template <int dim>
-  void
-  HeatConduction<dim>::hand_over_time_stepping()
-  {
-    driven_by_other = true;
-  }
-
-  template <int dim>
-  void
-  HeatConduction<dim>::conduct(const double time, const double time_step)
-  {
     solve_step(time, time + time_step, time_step);
   }
 
   template <int dim>
-  bool
-  HeatConduction<dim>::solve_steady_newton(const PointSource &source, const unsigned int max_iterations)
+  void
+  HeatConduction<dim>::solve_steady_newton(const unsigned int max_iterations)
   {
-    const double t = context.scene.get_double("Time/Start time");
-    point_source   = &source;
-    bool converged = false;
+    const double t         = context.scene.get_double("Time/Start time");
+    bool         converged = false;
     try
       {
         for (unsigned int it = 0; it < max_iterations && !converged; ++it)
           {
-            dealii::PETScWrappers::MPI::Vector previous = solution;
+            dealii::PETScWrappers::MPI::Vector previous = temperature->owned_coefficients();
             // The linearized source changes the matrix at every iteration.
             matrix_time_step = -1;
             solve_step(t, t, 0);
-            previous -= solution;
+            previous -= temperature->owned_coefficients();
             const double change = previous.linfty_norm();
-            const double size   = solution.linfty_norm();
+            const double size   = temperature->owned_coefficients().linfty_norm();
             if (!std::isfinite(change) || !std::isfinite(size))
               break;
             converged = change <= 1e-10 * (1 + size);
@@ -234,131 +266,26 @@ namespace ember
       }
     catch (const RunError &)
       {
-        // A diverging iteration (exp overflow, an indefinite matrix) means no
-        // steady solution was found: the caller decides what that means.
+        // A diverging iteration (exp overflow, an indefinite matrix): no
+        // steady solution was found.
         converged = false;
       }
-    point_source     = nullptr;
     matrix_time_step = -1;
-    return converged;
-  }
-
-  template <int dim>
-  const Basis<dim> &
-  HeatConduction<dim>::temperature_basis() const
-  {
-    return *basis;
-  }
-
-  template <int dim>
-  const dealii::PETScWrappers::MPI::Vector &
-  HeatConduction<dim>::temperature() const
-  {
-    return ghosted;
+    if (!converged)
+      throw NoSteadySolution("heat: no steady temperature found (Newton did not converge in " +
+                             std::to_string(max_iterations) + " iterations)");
   }
 
   template <int dim>
   void
-  HeatConduction<dim>::set_temperature(const dealii::PETScWrappers::MPI::Vector &owned_coefficients)
+  HeatConduction<dim>::update_constraints(const double time)
   {
-    solution = owned_coefficients;
-    constraints.distribute(solution);
-    ghosted = solution;
-  }
-
-  template <int dim>
-  void
-  HeatConduction<dim>::temperature_at_points(const ShapeData<dim> &data, std::vector<double> &values) const
-  {
-    values.assign(data.n_points(), 0.0);
-    for (unsigned int i = 0; i < data.n_dofs(); ++i)
+    // With strong Dirichlet conditions the constrained values follow T_D(t).
+    if (!use_nitsche && !fixed_ids.empty())
       {
-        const double c = ghosted(data.dof_indices[i]);
-        for (unsigned int q = 0; q < data.n_points(); ++q)
-          values[q] += c * data.values(i, q);
+        fixed_temperature->set_time(time);
+        context.discretization.basis().make_constraints(fixed_ids, *fixed_temperature, field_constraints);
       }
-  }
-
-  template <int dim>
-  void
-  HeatConduction<dim>::assemble_mass(const double coefficient, dealii::PETScWrappers::MPI::SparseMatrix &matrix) const
-  {
-    matrix = 0;
-    ShapeData<dim>             data;
-    dealii::FullMatrix<double> local;
-    for (const auto &cell : context.domain.triangulation().active_cell_iterators())
-      if (cell->is_locally_owned())
-        {
-          basis->reinit(cell, data);
-          const unsigned int n = data.n_dofs();
-          local.reinit(n, n);
-          for (unsigned int q = 0; q < data.n_points(); ++q)
-            for (unsigned int i = 0; i < n; ++i)
-              for (unsigned int j = 0; j < n; ++j)
-                local(i, j) += coefficient * data.values(i, q) * data.values(j, q) * data.JxW[q];
-          homogeneous_constraints.distribute_local_to_global(local, data.dof_indices, matrix);
-        }
-    matrix.compress(dealii::VectorOperation::add);
-  }
-
-  template <int dim>
-  void
-  HeatConduction<dim>::add_temperature_increment(const QuadraturePointState &increments,
-                                                 const unsigned int          component)
-  {
-    const MPI_Comm comm = context.domain.communicator();
-    if (!projection_solver)
-      {
-        projection_matrix.reinit(basis->locally_owned_dofs(), basis->locally_owned_dofs(), sparsity_pattern, comm);
-        assemble_mass(1.0, projection_matrix);
-        projection_solver = std::make_unique<LinearSolver>(context.scene, "Heat", comm);
-      }
-    dealii::PETScWrappers::MPI::Vector rhs(basis->locally_owned_dofs(), comm);
-    dealii::PETScWrappers::MPI::Vector increment(basis->locally_owned_dofs(), comm);
-    ShapeData<dim>                     data;
-    dealii::Vector<double>             local;
-    for (const auto &cell : context.domain.triangulation().active_cell_iterators())
-      if (cell->is_locally_owned())
-        {
-          basis->reinit(cell, data);
-          local.reinit(data.n_dofs());
-          for (unsigned int q = 0; q < data.n_points(); ++q)
-            {
-              const double dT = increments.at(cell, q)[component];
-              for (unsigned int i = 0; i < data.n_dofs(); ++i)
-                local(i) += dT * data.values(i, q) * data.JxW[q];
-            }
-          homogeneous_constraints.distribute_local_to_global(local, data.dof_indices, rhs);
-        }
-    rhs.compress(dealii::VectorOperation::add);
-    {
-      dealii::TimerOutput::Scope scope(context.timer, "heat: projection");
-      projection_solver->solve(projection_matrix, increment, rhs, false, true);
-    }
-    solution += increment;
-    constraints.distribute(solution);
-    ghosted = solution;
-  }
-
-  template <int dim>
-  double
-  HeatConduction<dim>::density_value() const
-  {
-    return density;
-  }
-
-  template <int dim>
-  double
-  HeatConduction<dim>::specific_heat_value() const
-  {
-    return specific_heat;
-  }
-
-  template <int dim>
-  double
-  HeatConduction<dim>::conductivity_value() const
-  {
-    return conductivity;
   }
 
   template <int dim>
@@ -368,15 +295,11 @@ namespace ember
                                              dealii::PETScWrappers::MPI::SparseMatrix &stiffness,
                                              dealii::PETScWrappers::MPI::Vector &      load)
   {
-    if (!use_nitsche && !fixed_ids.empty())
-      {
-        fixed_temperature->set_time(time);
-        basis->make_constraints(fixed_ids, *fixed_temperature, constraints);
-      }
+    update_constraints(time);
     // The steady operator: K with boundary terms, and the loads with the
     // lifting of fixed temperatures (constrained rows: K_cc T = K_cc g).
-    assemble(time, time, 0, true, stiffness, load);
-    assemble_mass(density * specific_heat, mass);
+    assemble({time, time, true, 1.0, 0.0}, true, stiffness, load);
+    assemble_mass(context.material.volumetric_heat_capacity(), mass);
   }
 
   template <int dim>
@@ -388,9 +311,9 @@ namespace ember
 
   template <int dim>
   const dealii::AffineConstraints<double> &
-  HeatConduction<dim>::constraint_set() const
+  HeatConduction<dim>::constraints() const
   {
-    return constraints;
+    return field_constraints;
   }
 
   template <int dim>
@@ -403,32 +326,34 @@ namespace ember
     return false;
   }
 
-
-
   template <int dim>
   void
-  HeatConduction<dim>::solve_step(const double old_time,
-                                  const double new_time,
-                                  const double time_step)
+  HeatConduction<dim>::solve_step(const double old_time, const double new_time, const double time_step)
   {
-    // With strong Dirichlet conditions the constrained values follow T_D(t).
-    if (!use_nitsche && !fixed_ids.empty())
-      {
-        fixed_temperature->set_time(new_time);
-        basis->make_constraints(fixed_ids, *fixed_temperature, constraints);
-      }
-    const bool rebuild_matrix = (time_step != matrix_time_step);
+    update_constraints(new_time);
+    const bool        rebuild_matrix = (time_step != matrix_time_step);
+    const bool        steady         = (time_step == 0);
+    const StepWeights w{old_time,
+                        new_time,
+                        steady,
+                        steady ? 1.0 : theta,
+                        steady ? 0.0 : context.material.volumetric_heat_capacity() / time_step};
     {
       dealii::TimerOutput::Scope scope(context.timer, "heat: assembly");
-      assemble(old_time, new_time, time_step, rebuild_matrix, system_matrix, system_rhs);
+      assemble(w, rebuild_matrix, system_matrix, system_rhs);
     }
     {
       dealii::TimerOutput::Scope scope(context.timer, "heat: solve");
-      last_iterations = linear_solver->solve(
-        system_matrix, solution, system_rhs, rebuild_matrix, !basis->corrects_test_gradients());
+      // The current field is the initial guess of an iterative solver.
+      solution        = temperature->owned_coefficients();
+      last_iterations = linear_solver->solve(system_matrix,
+                                             solution,
+                                             system_rhs,
+                                             rebuild_matrix,
+                                             !context.discretization.basis().corrects_test_gradients());
       linear_iterations += last_iterations;
       ++n_solves;
-      constraints.distribute(solution);
+      field_constraints.distribute(solution);
       // A singular system (or NaN in the data) must stop the run, not reach the output.
       if (!std::isfinite(solution.l2_norm()))
         throw RunError("heat: the temperature is not finite after the linear solve at t = " +
@@ -436,295 +361,315 @@ namespace ember
                        ": the system is singular or the scene's data evaluate to NaN (with CRK on a "
                        "cracked body, Euclidean windows of coincident particles make it singular: "
                        "use Discretization/CRK/Kernel distance = graph)");
-      ghosted = solution;
+      temperature->set(solution);
     }
     matrix_time_step = time_step;
+    if (!steady && has_source)
+      temperature->book("heat source", time_step * source_power);
+    if (!steady && !flux_ids.empty())
+      temperature->book("boundary heat flux", time_step * flux_power);
   }
 
   template <int dim>
   void
-  HeatConduction<dim>::assemble(const double                              old_time,
-                                const double                              new_time,
-                                const double                              time_step,
+  HeatConduction<dim>::assemble(const StepWeights &                       w,
                                 const bool                                rebuild_matrix,
-                                dealii::PETScWrappers::MPI::SparseMatrix &system_matrix,
-                                dealii::PETScWrappers::MPI::Vector &      system_rhs)
+                                dealii::PETScWrappers::MPI::SparseMatrix &matrix,
+                                dealii::PETScWrappers::MPI::Vector &      rhs)
   {
-    const bool   steady = (time_step == 0);
-    const double th     = steady ? 1.0 : theta;
-    // Mass term rho c / dt; its explicit partner multiplies the old state.
-    const double mass = steady ? 0.0 : density * specific_heat / time_step;
-    const double k    = conductivity;
-
     if (rebuild_matrix)
-      system_matrix = 0;
-    system_rhs = 0;
+      matrix = 0;
+    rhs          = 0;
+    source_power = 0;
+    flux_power   = 0;
+    ShapeData<dim> scratch;
+    CellSystem     local;
+    for (const auto &cell : context.domain.triangulation().active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          const ShapeData<dim> &data = context.discretization.shapes().cell(cell, scratch);
+          local.matrix.reinit(data.n_dofs(), data.n_dofs());
+          local.rhs.reinit(data.n_dofs());
+          add_volume_terms(cell, data, w, local);
+          add_boundary_terms(cell, data, w, local);
+          if (rebuild_matrix)
+            field_constraints.distribute_local_to_global(local.matrix, local.rhs, data.dof_indices, matrix, rhs);
+          else
+            field_constraints.distribute_local_to_global(local.rhs, data.dof_indices, rhs, local.matrix);
+        }
+    if (rebuild_matrix)
+      matrix.compress(dealii::VectorOperation::add);
+    rhs.compress(dealii::VectorOperation::add);
+    source_power = dealii::Utilities::MPI::sum(source_power, context.domain.communicator());
+    flux_power   = dealii::Utilities::MPI::sum(flux_power, context.domain.communicator());
+  }
 
-    auto values_at = [](dealii::FunctionParser<dim> &f,
-                        const double                 t,
-                        const std::vector<dealii::Point<dim>> &points,
-                        std::vector<double> &                  out) {
+  namespace
+  {
+    template <int dim>
+    void
+    values_at(dealii::FunctionParser<dim> &          f,
+              const double                           t,
+              const std::vector<dealii::Point<dim>> &points,
+              std::vector<double> &                  out)
+    {
       f.set_time(t);
       out.resize(points.size());
       for (unsigned int q = 0; q < points.size(); ++q)
         out[q] = f.value(points[q]);
-    };
+    }
+  } // namespace
 
-    ShapeData<dim>                               cell_data, face_data;
-    dealii::FullMatrix<double>                   local_matrix;
-    dealii::Vector<double>                       local_rhs;
-    std::vector<double>                          f_new, f_old, g_new, g_old;
-    std::vector<double>                          T_now, q_point, dq_point;
-    const unsigned int                           n_faces = dealii::GeometryInfo<dim>::faces_per_cell;
+  template <int dim>
+  void
+  HeatConduction<dim>::add_volume_terms(const cell_iterator & cell,
+                                        const ShapeData<dim> &data,
+                                        const StepWeights &   w,
+                                        CellSystem &          local)
+  {
+    const double       th = w.theta, k = conductivity;
+    const unsigned int n  = data.n_dofs();
+    LocalField<dim>    T;
+    T.reinit(data, temperature->coefficients());
 
+    std::vector<double> f_new, f_old, T_now, q_point, dq_point;
+    values_at(*source, w.new_time, data.points, f_new);
+    values_at(*source, w.old_time, data.points, f_old);
+    // A temperature-dependent source (steady Newton iteration), linearized
+    // about the current iterate: q(T) ~ q(T_k) + q'(T_k) (T - T_k).
+    if (point_source != nullptr)
+      {
+        T.values(T_now);
+        point_source->evaluate(cell, T_now, q_point, dq_point);
+      }
+    for (unsigned int q = 0; q < data.n_points(); ++q)
+      {
+        // Old temperature and gradient (zero for steady solves).
+        const double                 T_old      = w.steady ? 0.0 : T.value(q);
+        const dealii::Tensor<1, dim> grad_T_old = w.steady ? dealii::Tensor<1, dim>() : T.gradient(q);
+        const double                 dx         = data.JxW[q];
+        double                       f          = th * f_new[q] + (1 - th) * f_old[q];
+        source_power += f * dx;
+        double dq = 0;
+        if (point_source != nullptr)
+          {
+            dq = dq_point[q];
+            f += q_point[q] - dq * T_now[q];
+          }
+        for (unsigned int i = 0; i < n; ++i)
+          {
+            const double v_i      = data.values(i, q);
+            const auto & grad_v_i = data.test_gradient(i, q);
+            for (unsigned int j = 0; j < n; ++j)
+              local.matrix(i, j) +=
+                ((w.mass - dq) * v_i * data.values(j, q) + th * k * (grad_v_i * data.gradients(j, q))) * dx;
+            local.rhs(i) += (w.mass * T_old * v_i - (1 - th) * k * (grad_T_old * grad_v_i) + f * v_i) * dx;
+          }
+      }
+  }
+
+  template <int dim>
+  void
+  HeatConduction<dim>::add_boundary_terms(const cell_iterator & cell,
+                                          const ShapeData<dim> &cell_data,
+                                          const StepWeights &   w,
+                                          CellSystem &          local)
+  {
+    ShapeData<dim>  scratch;
+    LocalField<dim> T;
+    for (unsigned int f = 0; f < dealii::GeometryInfo<dim>::faces_per_cell; ++f)
+      {
+        if (!cell->face(f)->at_boundary())
+          continue;
+        const auto id         = cell->face(f)->boundary_id();
+        const bool flux       = flux_ids.count(id) > 0;
+        const bool convective = convective_ids.count(id) > 0;
+        const bool nitsche    = use_nitsche && fixed_ids.count(id) > 0;
+        if (!flux && !convective && !nitsche)
+          continue;
+
+        FaceState face;
+        face.data = &context.discretization.shapes().face(cell, f, scratch);
+        // The face data lists the same unknowns as the cell (FE) or a
+        // subset; map them onto the cell's local numbering.
+        for (const auto index : face.data->dof_indices)
+          face.local.push_back(static_cast<unsigned int>(
+            std::find(cell_data.dof_indices.begin(), cell_data.dof_indices.end(), index) -
+            cell_data.dof_indices.begin()));
+        face.T.assign(face.data->n_points(), 0.0);
+        face.grad_T.assign(face.data->n_points(), dealii::Tensor<1, dim>());
+        if (!w.steady)
+          {
+            T.reinit(*face.data, temperature->coefficients());
+            for (unsigned int q = 0; q < face.data->n_points(); ++q)
+              {
+                face.T[q]      = T.value(q);
+                face.grad_T[q] = T.gradient(q);
+              }
+          }
+        if (flux)
+          add_flux_terms(face, w, local);
+        if (convective)
+          add_convective_terms(face, w, local);
+        if (nitsche)
+          add_nitsche_terms(face, w, local);
+      }
+  }
+
+  template <int dim>
+  void
+  HeatConduction<dim>::add_flux_terms(const FaceState &face, const StepWeights &w, CellSystem &local)
+  {
+    const ShapeData<dim> &data = *face.data;
+    const double          th   = w.theta;
+    std::vector<double>   g_new, g_old;
+    values_at(*heat_flux, w.new_time, data.points, g_new);
+    values_at(*heat_flux, w.old_time, data.points, g_old);
+    for (unsigned int q = 0; q < data.n_points(); ++q)
+      {
+        flux_power += (th * g_new[q] + (1 - th) * g_old[q]) * data.JxW[q];
+        for (unsigned int a = 0; a < data.n_dofs(); ++a)
+          local.rhs(face.local[a]) += (th * g_new[q] + (1 - th) * g_old[q]) * data.values(a, q) * data.JxW[q];
+      }
+  }
+
+  template <int dim>
+  void
+  HeatConduction<dim>::add_convective_terms(const FaceState &face, const StepWeights &w, CellSystem &local)
+  {
+    const ShapeData<dim> &data = *face.data;
+    const double          th = w.theta, h = heat_transfer_coefficient;
+    std::vector<double>   g_new, g_old;
+    values_at(*ambient_temperature, w.new_time, data.points, g_new);
+    values_at(*ambient_temperature, w.old_time, data.points, g_old);
+    for (unsigned int q = 0; q < data.n_points(); ++q)
+      for (unsigned int a = 0; a < data.n_dofs(); ++a)
+        {
+          const double v_a = data.values(a, q);
+          const double ds  = data.JxW[q];
+          for (unsigned int b = 0; b < data.n_dofs(); ++b)
+            local.matrix(face.local[a], face.local[b]) += th * h * v_a * data.values(b, q) * ds;
+          local.rhs(face.local[a]) += h * (th * g_new[q] + (1 - th) * (g_old[q] - face.T[q])) * v_a * ds;
+        }
+  }
+
+  template <int dim>
+  void
+  HeatConduction<dim>::add_nitsche_terms(const FaceState &face, const StepWeights &w, CellSystem &local)
+  {
+    // Symmetric Nitsche: consistency, symmetry and penalty terms.
+    const ShapeData<dim> &data = *face.data;
+    const double          th = w.theta, k = conductivity;
+    const double          penalty = nitsche_penalty * k / data.length_scale;
+    std::vector<double>   g_new, g_old;
+    values_at(*fixed_temperature, w.new_time, data.points, g_new);
+    values_at(*fixed_temperature, w.old_time, data.points, g_old);
+    for (unsigned int q = 0; q < data.n_points(); ++q)
+      {
+        const auto & n_q = data.normals[q];
+        const double ds  = data.JxW[q];
+        for (unsigned int a = 0; a < data.n_dofs(); ++a)
+          {
+            const double v_a    = data.values(a, q);
+            const double dv_a_n = data.gradients(a, q) * n_q;
+            for (unsigned int b = 0; b < data.n_dofs(); ++b)
+              {
+                const double v_b    = data.values(b, q);
+                const double dv_b_n = data.gradients(b, q) * n_q;
+                local.matrix(face.local[a], face.local[b]) +=
+                  th * (-k * dv_b_n * v_a - k * dv_a_n * v_b + penalty * v_a * v_b) * ds;
+              }
+            // The boundary operator applied to g, and for the theta scheme
+            // its explicit part applied to T_old.
+            auto boundary_form = [&](const double u, const double du_n) {
+              return -k * du_n * v_a - k * dv_a_n * u + penalty * u * v_a;
+            };
+            local.rhs(face.local[a]) += (th * (-k * dv_a_n * g_new[q] + penalty * g_new[q] * v_a) +
+                                         (1 - th) * (-k * dv_a_n * g_old[q] + penalty * g_old[q] * v_a -
+                                                     boundary_form(face.T[q], face.grad_T[q] * n_q))) *
+                                        ds;
+          }
+      }
+  }
+
+  template <int dim>
+  void
+  HeatConduction<dim>::assemble_mass(const double coefficient, dealii::PETScWrappers::MPI::SparseMatrix &matrix) const
+  {
+    matrix = 0;
+    ShapeData<dim>             scratch;
+    dealii::FullMatrix<double> local;
     for (const auto &cell : context.domain.triangulation().active_cell_iterators())
       if (cell->is_locally_owned())
         {
-          basis->reinit(cell, cell_data);
-          const unsigned int n = cell_data.n_dofs();
-          local_matrix.reinit(n, n);
-          local_rhs.reinit(n);
-
-          // Old temperature and gradient at the points (zero for steady solves).
-          std::vector<double>                 T_old(cell_data.n_points(), 0.0);
-          std::vector<dealii::Tensor<1, dim>> grad_T_old(cell_data.n_points());
-          if (!steady)
-            for (unsigned int q = 0; q < cell_data.n_points(); ++q)
-              for (unsigned int i = 0; i < n; ++i)
-                {
-                  const double c = ghosted(cell_data.dof_indices[i]);
-                  T_old[q] += c * cell_data.values(i, q);
-                  grad_T_old[q] += c * cell_data.gradients(i, q);
-                }
-
-          values_at(*source, new_time, cell_data.points, f_new);
-          values_at(*source, old_time, cell_data.points, f_old);
-          // A temperature-dependent source (steady Newton iteration), linearized
-          // about the current iterate: q(T) ~ q(T_k) + q'(T_k) (T - T_k).
-          if (point_source != nullptr)
-            {
-              temperature_at_points(cell_data, T_now);
-              (*point_source)(cell, T_now, q_point, dq_point);
-            }
-          for (unsigned int q = 0; q < cell_data.n_points(); ++q)
-            {
-              const double dx = cell_data.JxW[q];
-              double       f  = th * f_new[q] + (1 - th) * f_old[q];
-              double       dq = 0;
-              if (point_source != nullptr)
-                {
-                  dq = dq_point[q];
-                  f += q_point[q] - dq * T_now[q];
-                }
-              for (unsigned int i = 0; i < n; ++i)
-                {
-                  const double  v_i      = cell_data.values(i, q);
-                  const auto &  grad_v_i = cell_data.test_gradient(i, q);
-                  for (unsigned int j = 0; j < n; ++j)
-                    local_matrix(i, j) += ((mass - dq) * v_i * cell_data.values(j, q) +
-                                           th * k * (grad_v_i * cell_data.gradients(j, q))) *
-                                          dx;
-                  local_rhs(i) +=
-                    (mass * T_old[q] * v_i - (1 - th) * k * (grad_T_old[q] * grad_v_i) + f * v_i) * dx;
-                }
-            }
-
-          for (unsigned int face = 0; face < n_faces; ++face)
-            {
-              if (!cell->face(face)->at_boundary())
-                continue;
-              const auto id         = cell->face(face)->boundary_id();
-              const bool flux       = flux_ids.count(id) > 0;
-              const bool convective = convective_ids.count(id) > 0;
-              const bool nitsche    = use_nitsche && fixed_ids.count(id) > 0;
-              if (!flux && !convective && !nitsche)
-                continue;
-
-              basis->reinit_face(cell, face, face_data);
-              // The face data lists the same unknowns as the cell (FE) or a
-              // subset; map them onto the cell's local numbering.
-              std::vector<unsigned int> local(face_data.n_dofs());
-              for (unsigned int a = 0; a < face_data.n_dofs(); ++a)
-                local[a] = static_cast<unsigned int>(
-                  std::find(cell_data.dof_indices.begin(), cell_data.dof_indices.end(),
-                            face_data.dof_indices[a]) -
-                  cell_data.dof_indices.begin());
-
-              std::vector<double>                 T_face(face_data.n_points(), 0.0);
-              std::vector<dealii::Tensor<1, dim>> grad_T_face(face_data.n_points());
-              if (!steady)
-                for (unsigned int q = 0; q < face_data.n_points(); ++q)
-                  for (unsigned int a = 0; a < face_data.n_dofs(); ++a)
-                    {
-                      const double c = ghosted(face_data.dof_indices[a]);
-                      T_face[q] += c * face_data.values(a, q);
-                      grad_T_face[q] += c * face_data.gradients(a, q);
-                    }
-
-              if (flux)
-                {
-                  values_at(*heat_flux, new_time, face_data.points, g_new);
-                  values_at(*heat_flux, old_time, face_data.points, g_old);
-                  for (unsigned int q = 0; q < face_data.n_points(); ++q)
-                    for (unsigned int a = 0; a < face_data.n_dofs(); ++a)
-                      local_rhs(local[a]) += (th * g_new[q] + (1 - th) * g_old[q]) *
-                                             face_data.values(a, q) * face_data.JxW[q];
-                }
-              if (convective)
-                {
-                  const double h = heat_transfer_coefficient;
-                  values_at(*ambient_temperature, new_time, face_data.points, g_new);
-                  values_at(*ambient_temperature, old_time, face_data.points, g_old);
-                  for (unsigned int q = 0; q < face_data.n_points(); ++q)
-                    for (unsigned int a = 0; a < face_data.n_dofs(); ++a)
-                      {
-                        const double v_a = face_data.values(a, q);
-                        const double ds  = face_data.JxW[q];
-                        for (unsigned int b = 0; b < face_data.n_dofs(); ++b)
-                          local_matrix(local[a], local[b]) += th * h * v_a * face_data.values(b, q) * ds;
-                        local_rhs(local[a]) +=
-                          h * (th * g_new[q] + (1 - th) * (g_old[q] - T_face[q])) * v_a * ds;
-                      }
-                }
-              if (nitsche)
-                {
-                  // Symmetric Nitsche: consistency, symmetry and penalty terms.
-                  const double penalty = nitsche_penalty * k / face_data.length_scale;
-                  values_at(*fixed_temperature, new_time, face_data.points, g_new);
-                  values_at(*fixed_temperature, old_time, face_data.points, g_old);
-                  for (unsigned int q = 0; q < face_data.n_points(); ++q)
-                    {
-                      const auto & n_q = face_data.normals[q];
-                      const double ds  = face_data.JxW[q];
-                      for (unsigned int a = 0; a < face_data.n_dofs(); ++a)
-                        {
-                          const double v_a    = face_data.values(a, q);
-                          const double dv_a_n = face_data.gradients(a, q) * n_q;
-                          for (unsigned int b = 0; b < face_data.n_dofs(); ++b)
-                            {
-                              const double v_b    = face_data.values(b, q);
-                              const double dv_b_n = face_data.gradients(b, q) * n_q;
-                              local_matrix(local[a], local[b]) +=
-                                th * (-k * dv_b_n * v_a - k * dv_a_n * v_b + penalty * v_a * v_b) * ds;
-                            }
-                          // The boundary operator applied to g, and for the
-                          // theta scheme its explicit part applied to T_old.
-                          auto boundary_form = [&](const double u, const double du_n) {
-                            return -k * du_n * v_a - k * dv_a_n * u + penalty * u * v_a;
-                          };
-                          local_rhs(local[a]) +=
-                            (th * (-k * dv_a_n * g_new[q] + penalty * g_new[q] * v_a) +
-                             (1 - th) * (-k * dv_a_n * g_old[q] + penalty * g_old[q] * v_a -
-                                         boundary_form(T_face[q], grad_T_face[q] * n_q))) *
-                            ds;
-                        }
-                    }
-                }
-            }
-
-          if (rebuild_matrix)
-            constraints.distribute_local_to_global(
-              local_matrix, local_rhs, cell_data.dof_indices, system_matrix, system_rhs);
-          else
-            constraints.distribute_local_to_global(local_rhs, cell_data.dof_indices, system_rhs, local_matrix);
+          const ShapeData<dim> &data = context.discretization.shapes().cell(cell, scratch);
+          const unsigned int    n    = data.n_dofs();
+          local.reinit(n, n);
+          for (unsigned int q = 0; q < data.n_points(); ++q)
+            for (unsigned int i = 0; i < n; ++i)
+              for (unsigned int j = 0; j < n; ++j)
+                local(i, j) += coefficient * data.values(i, q) * data.values(j, q) * data.JxW[q];
+          homogeneous_constraints.distribute_local_to_global(local, data.dof_indices, matrix);
         }
-
-    if (rebuild_matrix)
-      system_matrix.compress(dealii::VectorOperation::add);
-    system_rhs.compress(dealii::VectorOperation::add);
+    matrix.compress(dealii::VectorOperation::add);
   }
 
   template <int dim>
   dealii::types::global_dof_index
   HeatConduction<dim>::n_unknowns() const
   {
-    return basis->n_dofs();
+    return context.discretization.basis().n_dofs();
   }
 
   template <int dim>
   void
   HeatConduction<dim>::add_output(dealii::DataOut<dim> &data_out) const
   {
-    basis->add_to_output(data_out, ghosted, "temperature");
+    context.discretization.basis().add_to_output(data_out, temperature->coefficients(), "temperature");
   }
 
   template <int dim>
   void
   HeatConduction<dim>::write_particle_output(const std::string &directory, const unsigned int index) const
   {
-    basis->write_particles(directory, index, ghosted, "temperature");
+    context.discretization.basis().write_particles(directory, index, temperature->coefficients(), "temperature");
   }
 
   template <int dim>
   std::vector<std::pair<std::string, double>>
-  HeatConduction<dim>::monitored_values(const std::vector<dealii::Point<dim>> &points) const
+  HeatConduction<dim>::monitored_values(const Probes<dim> *probes) const
   {
-    const MPI_Comm comm = context.domain.communicator();
-    const unsigned int rank    = dealii::Utilities::MPI::this_mpi_process(comm);
-    const unsigned int n_ranks = dealii::Utilities::MPI::n_mpi_processes(comm);
     std::vector<std::pair<std::string, double>> values;
-    ShapeData<dim>                              data;
-
-    // Temperature at each point, evaluated by the lowest rank owning a cell
-    // that contains it.
-    for (unsigned int p = 0; p < points.size(); ++p)
+    if (probes != nullptr)
       {
-        double value = 0;
-        bool   found = false;
-        try
-          {
-            const auto cell_and_point =
-              dealii::GridTools::find_active_cell_around_point(dealii::StaticMappingQ1<dim>::mapping,
-                                                               context.domain.triangulation(),
-                                                               points[p]);
-            // deal.II returns an invalid iterator for points outside this
-            // rank's part of the mesh.
-            if (cell_and_point.first.state() == dealii::IteratorState::valid &&
-                cell_and_point.first->is_locally_owned())
-              {
-                basis->reinit(cell_and_point.first,
-                              dealii::Quadrature<dim>(
-                                std::vector<dealii::Point<dim>>{cell_and_point.second},
-                                std::vector<double>{1.0}),
-                              data);
-                for (unsigned int i = 0; i < data.n_dofs(); ++i)
-                  value += ghosted(data.dof_indices[i]) * data.values(i, 0);
-                found = true;
-              }
-          }
-        catch (const std::exception &)
-          {}
-        const unsigned int owner = dealii::Utilities::MPI::min(found ? rank : n_ranks, comm);
-        if (owner == n_ranks)
-          context.scene.fail("Output/Monitor points",
-                             "point " + std::to_string(p + 1) + " lies outside the domain");
-        values.emplace_back("T(p" + std::to_string(p + 1) + ")",
-                            dealii::Utilities::MPI::sum(rank == owner ? value : 0.0, comm));
+        const auto at_probes = probes->field_values(temperature->coefficients());
+        for (unsigned int p = 0; p < at_probes.size(); ++p)
+          values.emplace_back("T(p" + std::to_string(p + 1) + ")", at_probes[p]);
       }
 
     // Statistics of the reconstructed field over the quadrature points.
-    double minimum = std::numeric_limits<double>::max();
-    double maximum = -minimum, integral = 0, volume = 0;
+    double          minimum = std::numeric_limits<double>::max();
+    double          maximum = -minimum, integral = 0, volume = 0;
+    ShapeData<dim>  scratch;
+    LocalField<dim> T;
     for (const auto &cell : context.domain.triangulation().active_cell_iterators())
       if (cell->is_locally_owned())
         {
-          basis->reinit(cell, data);
+          const ShapeData<dim> &data = context.discretization.shapes().cell(cell, scratch);
+          T.reinit(data, temperature->coefficients());
           for (unsigned int q = 0; q < data.n_points(); ++q)
             {
-              double T = 0;
-              for (unsigned int i = 0; i < data.n_dofs(); ++i)
-                T += ghosted(data.dof_indices[i]) * data.values(i, q);
-              minimum = std::min(minimum, T);
-              maximum = std::max(maximum, T);
-              integral += T * data.JxW[q];
+              const double value = T.value(q);
+              minimum            = std::min(minimum, value);
+              maximum            = std::max(maximum, value);
+              integral += value * data.JxW[q];
               volume += data.JxW[q];
             }
         }
+    const MPI_Comm comm = context.domain.communicator();
     values.emplace_back("T_min", dealii::Utilities::MPI::min(minimum, comm));
     values.emplace_back("T_max", dealii::Utilities::MPI::max(maximum, comm));
-    values.emplace_back("T_mean",
-                        dealii::Utilities::MPI::sum(integral, comm) /
-                          dealii::Utilities::MPI::sum(volume, comm));
+    values.emplace_back("T_mean", dealii::Utilities::MPI::sum(integral, comm) / dealii::Utilities::MPI::sum(volume, comm));
     return values;
   }
 
@@ -732,17 +677,17 @@ namespace ember
   ErrorNorms
   HeatConduction<dim>::compute_errors(const dealii::Function<dim> &exact, const double) const
   {
-    return compute_error_norms(*basis, context.domain, ghosted, exact);
+    return compute_error_norms(context.discretization.basis(), context.domain, temperature->coefficients(), exact);
   }
 
   template <int dim>
   void
   HeatConduction<dim>::write_results(JsonValue &results) const
   {
-    results["heat_unknowns"]         = static_cast<unsigned long>(basis->n_dofs());
-    results["heat_linear_solves"]    = n_solves;
+    results["heat_unknowns"]          = static_cast<unsigned long>(n_unknowns());
+    results["heat_linear_solves"]     = n_solves;
     results["heat_linear_iterations"] = linear_iterations;
-    results["heat_last_iterations"]  = last_iterations;
+    results["heat_last_iterations"]   = last_iterations;
   }
 
   template class HeatConduction<2>;

@@ -1,10 +1,13 @@
 #pragma once
 
+#include <deal.II/base/point.h>
 #include <deal.II/lac/vector.h>
 
 #include <ember/discretization/quadrature_point_state.h>
-#include <ember/physics/chemistry/point_reactors.h>
-#include <ember/physics/chemistry/reaction_model.h>
+#include <ember/kinetics/ignition.h>
+#include <ember/kinetics/point_reactors.h>
+#include <ember/kinetics/reaction_model.h>
+#include <ember/kinetics/reactor_states.h>
 #include <ember/physics/physics.h>
 
 #include <memory>
@@ -12,33 +15,26 @@
 namespace ember
 {
   template <int dim>
-  class HeatConduction;
-  template <int dim>
-  class MonolithicThermalChemistry;
-  template <int dim>
-  class Mechanics;
+  class ThermalField;
 
   /**
-   * Arrhenius chemistry (zero-order, one-step or multi-step mechanisms) with
-   * its reaction progress at material points, integrated by SUNDIALS ARKODE.
+   * Arrhenius chemistry (zero-order, one-step or multi-step mechanisms) at
+   * material points, each an adiabatic reactor over a step,
+   *   c dT/dt = q(T, Y),  dY/dt = r(T, Y),
+   * integrated by SUNDIALS ARKODE (or fixed-step backward Euler).
    *
-   * Without `heat`, every point is an adiabatic reactor, c dT/dt = q: one
-   * point when the initial temperature is uniform (no mesh solve at all),
-   * otherwise the quadrature points of the mesh. With `heat`, the state lives
-   * at the quadrature points of heat's basis (FE or CRK alike) and chemistry
-   * takes over heat's clock:
-   *   strang      conduction dt/2, chemistry dt at every point, conduction dt/2;
-   *   monolithic  one implicit ARKODE system for the temperature field and
-   *               all reaction progress together.
-   * With mechanics too (mechanics, heat, chemistry), mechanics' plastic heat
-   * reaches the points through heat's field before chemistry steps; the
-   * monolithic integrator restarts from the field every step, and the energy
-   * account (heat's gain = plastic + reaction heat) is checked at the end.
-   * Mechanics without heat is refused: the reactors would not see its heat.
-   * With steady heat it supplies the temperature-dependent source of the
-   * Frank-Kamenetskii problem, and can search for the critical delta.
+   * The points: without a temperature field, one point when the initial
+   * temperature is uniform (no mesh work at all), otherwise the quadrature
+   * points of the scene's basis; with a temperature field (heat enabled), the
+   * same points, whose temperature is read from the field at the start of
+   * each advance and at the end of each step, and whose reaction heat is
+   * published (fields::reaction_heat) for a coupling to give to the field.
+   * How conduction and reaction share a step (Strang splitting, one
+   * monolithic system, the steady Frank-Kamenetskii problem) is the
+   * heat-and-chemistry coupling's business, not this class'.
+   *
    * Ignition (temperature or heating rate above a threshold) stops the run
-   * and records when and where it happened.
+   * and records when and where it happened (fields::ignition).
    */
   template <int dim>
   class Chemistry : public Physics<dim>
@@ -46,81 +42,81 @@ namespace ember
   public:
     static void
     declare_parameters(dealii::ParameterHandler &prm);
+    static std::vector<std::string>
+    provided_fields();
+    static std::vector<FieldRequirement>
+    required_fields(const std::set<std::string> &fields_of_others);
 
     explicit Chemistry(const SimulationContext<dim> &context);
     ~Chemistry() override;
 
     std::string
     name() const override;
-    std::vector<std::string>
-    provided_fields() const override;
+    bool
+    needs_basis() const override;
     void
     setup() override;
     void
-    connect(const std::vector<Physics<dim> *> &all) override;
+    publish() override;
+    void
+    connect() override;
     bool
     is_transient() const override;
+    StepKind
+    step_kind() const override;
+    std::string
+    describe_step() const override;
     void
     initialize(double start_time) override;
     void
-    solve_steady() override;
-    void
     advance(double time, double time_step) override;
+    void
+    end_step(double old_time, double new_time) override;
     bool
     wants_to_stop() const override;
     dealii::types::global_dof_index
     n_unknowns() const override;
     std::vector<std::pair<std::string, double>>
-    monitored_values(const std::vector<dealii::Point<dim>> &points) const override;
+    monitored_values(const Probes<dim> *probes) const override;
     void
     write_results(JsonValue &results) const override;
 
   private:
-    SimulationContext<dim> context;
-    ReactionModel          model;
-    std::string            coupling;
-    double                 specific_heat;
-    double                 ignition_temperature;
-    double                 ignition_heating_rate;
-    PointReactors::Settings settings;
+    SimulationContext<dim>         context;
+    ReactionModel                  model;
+    double                         specific_heat;
+    double                         ignition_temperature;
+    double                         ignition_heating_rate;
+    PointReactors::Settings        settings;
     std::unique_ptr<PointReactors> reactors;
 
-    /** Heat, when enabled (its clock is ours). */
-    HeatConduction<dim> *heat = nullptr;
-    std::unique_ptr<MonolithicThermalChemistry<dim>> monolithic;
-    /** Mechanics, when enabled: its plastic heat reaches us through heat's field. */
-    const Mechanics<dim> *mechanics = nullptr;
-    /** Reaction heat handed to heat's field (J, heat's measure; Strang). */
-    double chemical_heat = 0;
-
-    /** One adiabatic point, no mesh (uniform initial temperature, no heat). */
+    /** Whether heat provides the temperature of the points (else each point heats itself). */
+    bool with_temperature_field;
+    /** ... the field, found at connect(). */
+    const ThermalField<dim> *temperature = nullptr;
+    /** One adiabatic point, no mesh (uniform initial temperature, no temperature field). */
     bool uniform = false;
+    /** Whether advance() ever ran (a coupling may integrate the points itself). */
+    bool integrated = false;
+
     /** T and the mass fractions at every point. */
-    QuadraturePointState state;
-    /** Where each point is (ignition location). */
+    ReactorStates state;
+    /** Heat released at each point over the last advance (J/m^3), with a temperature field. */
+    QuadraturePointState reaction_heat;
+    /** Where each point is (the ignition location) and its weight (means). */
     std::vector<dealii::Point<dim>> positions;
-    /** Quadrature weights (mean values). */
-    std::vector<double> weights;
+    std::vector<double>             weights;
 
-    /** Whether heat is enabled (then the points are heat's quadrature points). */
-    bool   with_heat                   = false;
-    double initial_uniform_temperature = 0;
-    double ignition_time               = -1;
-    std::vector<double> ignition_location;
-    double              previous_peak = 0;
+    double         initial_uniform_temperature = 0;
+    IgnitionRecord ignition;
+    double         previous_peak = 0;
 
-    // Steady Frank-Kamenetskii criticality (Criticality/Search = steady).
-    double delta_c         = -1;
-    double theta_max_c     = -1;
-    double source_scale    = 1;
-
+    /** The points' temperature from the field. */
     void
-    gather_temperature();
-    /** With mechanics: peak temperature, and heat's gain against plastic plus reaction heat. */
+    read_temperature();
+    /** The heat each point released since @p before (its temperatures then), as J/m^3. */
     void
-    write_coupled_energy_account(JsonValue &results) const;
-    void
-    scatter_increments();
+    publish_reaction_heat(const std::vector<double> &before);
     /** Peak of the ignition measure (T or heating rate) over all points, with its place. */
     double
     peak(dealii::Point<dim> &where) const;
@@ -131,9 +127,8 @@ namespace ember
     record_ignition(double t, const dealii::Point<dim> &where);
     void
     locate_uniform_ignition(const dealii::Vector<double> &before, double t, double dt);
+    /** The uniform point against the closed forms of the adiabatic explosion. */
     void
-    search_steady_criticality();
-    double
-    reference_delta() const;
+    write_adiabatic_checks(JsonValue &results) const;
   };
 } // namespace ember

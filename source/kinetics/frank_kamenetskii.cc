@@ -1,4 +1,4 @@
-#include <ember/physics/chemistry/frank_kamenetskii.h>
+#include <ember/kinetics/frank_kamenetskii.h>
 
 #include <cmath>
 #include <stdexcept>

@@ -4,11 +4,14 @@
 
 #include <ember/base/input_error.h>
 #include <ember/base/scene.h>
-#include <ember/discretization/basis.h>
+#include <ember/coupling/monolithic_thermal_chemistry.h>
+#include <ember/discretization/discretization.h>
 #include <ember/discretization/linear_solver.h>
+#include <ember/fields/field_store.h>
+#include <ember/fields/thermal_field.h>
+#include <ember/fields/thermal_operator.h>
 #include <ember/geometry/domain.h>
-#include <ember/physics/chemistry/monolithic_thermal_chemistry.h>
-#include <ember/physics/heat/heat_conduction.h>
+#include <ember/materials/material_description.h>
 
 #include <petscvec.h>
 
@@ -70,35 +73,63 @@ namespace ember
   } // namespace
 
   template <int dim>
-  MonolithicThermalChemistry<dim>::MonolithicThermalChemistry(const SimulationContext<dim> &  context,
-                                                              HeatConduction<dim> &           heat,
-                                                              const ReactionModel &           model,
-                                                              const PointReactors::Settings & settings,
-                                                              QuadraturePointState &          state)
+  MonolithicThermalChemistry<dim>::MonolithicThermalChemistry(const SimulationContext<dim> &context)
     : context(context)
-    , heat(heat)
-    , model(model)
-    , settings(settings)
-    , state(state)
-    , m(model.n_species())
+    , settings(PointReactors::settings_of_scene(context.scene))
   {
-    const MPI_Comm    comm  = context.domain.communicator();
-    const Basis<dim> &basis = heat.temperature_basis();
-    ShapeData<dim>    data;
+    // The system stops itself at ignition: no ceiling, no quench.
+    stop_temperature = context.scene.get_nonnegative_double("Chemistry/Ignition temperature");
+  }
+
+  template <int dim>
+  std::string
+  MonolithicThermalChemistry<dim>::name() const
+  {
+    return "heat and chemistry";
+  }
+
+  template <int dim>
+  std::vector<std::string>
+  MonolithicThermalChemistry<dim>::takes_over() const
+  {
+    return {"heat", "chemistry"};
+  }
+
+  template <int dim>
+  std::string
+  MonolithicThermalChemistry<dim>::describe_step() const
+  {
+    return "one implicit ARKODE system of the temperature field and the mass fractions at every point";
+  }
+
+  template <int dim>
+  void
+  MonolithicThermalChemistry<dim>::connect()
+  {
+    const MPI_Comm comm = context.domain.communicator();
+    temperature         = &context.fields.template get<ThermalField<dim>>(fields::temperature, name());
+    heat_operator       = &context.fields.template get<ThermalOperator<dim>>(fields::heat_operator, name());
+    model               = &context.fields.template get<const ReactionModel>(fields::reaction_model, name());
+    state               = &context.fields.template get<ReactorStates>(fields::reactor_states, name());
+    ignition            = &context.fields.template get<IgnitionRecord>(fields::ignition, name());
+    m                   = model->n_species();
+
+    const Basis<dim> &basis = context.discretization.basis();
+    ShapeData<dim>    scratch;
     for (const auto &cell : context.domain.triangulation().active_cell_iterators())
       if (cell->is_locally_owned())
         {
-          basis.reinit(cell, data);
-          CellShape c;
+          const ShapeData<dim> &data = context.discretization.shapes().cell(cell, scratch);
+          CellShape             c;
           c.dof_indices = data.dof_indices;
           c.values      = data.values;
           c.JxW         = data.JxW;
-          c.first_point = state.point_index(cell, 0);
+          c.first_point = state->point_index(cell, 0);
           cells.push_back(std::move(c));
         }
 
     // Block 1: the mass fractions, numbered rank after rank.
-    const unsigned long n_local = static_cast<unsigned long>(state.n_points()) * m;
+    const unsigned long n_local = static_cast<unsigned long>(state->n_points()) * m;
     unsigned long       offset  = 0;
     MPI_Exscan(&n_local, &offset, 1, MPI_UNSIGNED_LONG, MPI_SUM, comm);
     if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
@@ -112,28 +143,31 @@ namespace ember
     // Fixed temperatures become rows d (g - T) of the ODE; a constraint that
     // ties a value to others (a hanging node) would need an algebraic row.
     for (const auto i : owned)
-      if (heat.constraint_set().is_constrained(i))
+      if (heat_operator->constraints().is_constrained(i))
         {
-          const auto *entries = heat.constraint_set().get_constraint_entries(i);
+          const auto *entries = heat_operator->constraints().get_constraint_entries(i);
           if (entries != nullptr && !entries->empty())
-            throw RunError("chemistry: the monolithic coupling supports fixed temperatures only, not "
-                           "constraints between unknowns (hanging nodes); use Chemistry/Coupling = strang");
+            throw RunError("heat and chemistry: the monolithic coupling supports fixed temperatures only, not "
+                           "constraints between unknowns (hanging nodes); use Coupling/Heat and chemistry/Scheme "
+                           "= strang");
           fixed_rows.push_back(i);
         }
-    mass.reinit(owned, owned, heat.sparsity(), comm);
-    stiffness.reinit(owned, owned, heat.sparsity(), comm);
-    newton_matrix.reinit(owned, owned, heat.sparsity(), comm);
+    mass.reinit(owned, owned, heat_operator->sparsity(), comm);
+    stiffness.reinit(owned, owned, heat_operator->sparsity(), comm);
+    newton_matrix.reinit(owned, owned, heat_operator->sparsity(), comm);
     load.reinit(owned, comm);
     ghosted.reinit(owned, basis.locally_relevant_dofs(), comm);
-    time_dependent_data = heat.data_depend_on_time();
+    time_dependent_data = heat_operator->data_depend_on_time();
     newton_solver       = std::make_unique<LinearSolver>(context.scene, "Heat", comm);
     mass_solver         = std::make_unique<LinearSolver>(context.scene, "Heat", comm);
 
-    const unsigned int n_points = state.n_points();
+    const unsigned int n_points = state->n_points();
     q_T.resize(n_points);
     q_Y.resize(n_points * m);
     r_T.resize(n_points * m);
     r_Y.resize(n_points * m * m);
+    if (!(model->depletes() && m == 1))
+      temperature->note_unbooked("the monolithic system's reaction heat is booked for one-step depleting models only");
   }
 
   template <int dim>
@@ -148,12 +182,12 @@ namespace ember
     if (load_time >= 0 && (!time_dependent_data || t == load_time))
       return;
     dealii::TimerOutput::Scope scope(context.timer, "heat: assembly");
-    heat.assemble_semidiscrete(t, mass, stiffness, load);
+    heat_operator->assemble_semidiscrete(t, mass, stiffness, load);
     // deal.II leaves the right-hand side of a fixed row at zero (its linear
     // solves are followed by distribute()). As a row of the ODE it must hold
     // T_c at g, M_cc dT_c/dt = K_cc (g - T_c), so its load is K_cc g.
     for (const auto i : fixed_rows)
-      load(i) = stiffness.el(i, i) * heat.constraint_set().get_inhomogeneity(i);
+      load(i) = stiffness.el(i, i) * heat_operator->constraints().get_inhomogeneity(i);
     load.compress(dealii::VectorOperation::insert);
     load_time = t;
     mass_solver_ready = false;
@@ -165,7 +199,7 @@ namespace ember
                                                          std::vector<double> &values) const
   {
     ghosted = T;
-    values.assign(state.n_points(), 0.0);
+    values.assign(state->n_points(), 0.0);
     for (const CellShape &c : cells)
       for (unsigned int i = 0; i < c.dof_indices.size(); ++i)
         {
@@ -188,7 +222,7 @@ namespace ember
         for (unsigned int q = 0; q < c.JxW.size(); ++q)
           for (unsigned int i = 0; i < c.dof_indices.size(); ++i)
             local(i) += c.values(i, q) * w[c.first_point + q] * c.JxW[q];
-        heat.constraint_set().distribute_local_to_global(local, c.dof_indices, out);
+        heat_operator->constraints().distribute_local_to_global(local, c.dof_indices, out);
       }
     out.compress(dealii::VectorOperation::add);
   }
@@ -197,8 +231,8 @@ namespace ember
   int
   MonolithicThermalChemistry<dim>::rhs(const VectorType &y, VectorType &f)
   {
-    const double        rho = heat.density_value();
-    const unsigned int  n   = state.n_points();
+    const double        rho = context.material.density();
+    const unsigned int  n   = state->n_points();
     std::vector<double> T, heat_release(n);
     temperature_at_points(y.block(0), T);
     {
@@ -216,7 +250,7 @@ namespace ember
           const double Tp     = std::min(T[p], settings.temperature_ceiling);
           double       dfactor;
           const double factor = settings.rate_factor(T[p], dfactor);
-          heat_release[p]     = factor * rho * model.rates(Tp, Yp.data(), rates.data());
+          heat_release[p]     = factor * rho * model->rates(Tp, Yp.data(), rates.data());
           for (unsigned int i = 0; i < m; ++i)
             fY[p * m + i] = factor * rates[i];
           if (!std::isfinite(heat_release[p]))
@@ -250,19 +284,19 @@ namespace ember
     temperature_at_points(y.block(0), T);
     const LocalRead     Y(y.block(1));
     std::vector<double> Yp(m);
-    for (unsigned int p = 0; p < state.n_points(); ++p)
+    for (unsigned int p = 0; p < state->n_points(); ++p)
       {
         for (unsigned int i = 0; i < m; ++i)
           Yp[i] = Y[p * m + i];
         const bool held = T[p] > settings.temperature_ceiling;
-        model.jacobian(std::min(T[p], settings.temperature_ceiling), Yp.data(), q_T[p], &q_Y[p * m], &r_T[p * m], &r_Y[p * m * m]);
+        model->jacobian(std::min(T[p], settings.temperature_ceiling), Yp.data(), q_T[p], &q_Y[p * m], &r_T[p * m], &r_Y[p * m * m]);
         if (held)
           {
             // Rates of the ceiling times the quench factor (see Settings).
             double              dfactor;
             const double        factor = settings.rate_factor(T[p], dfactor);
             std::vector<double> r(m);
-            const double        q = model.rates(settings.temperature_ceiling, Yp.data(), r.data());
+            const double        q = model->rates(settings.temperature_ceiling, Yp.data(), r.data());
             q_T[p]                = q * dfactor;
             for (unsigned int i = 0; i < m; ++i)
               {
@@ -280,8 +314,8 @@ namespace ember
   int
   MonolithicThermalChemistry<dim>::solve_newton(VectorType &x, const VectorType &b, const double gamma)
   {
-    const double       rho = heat.density_value();
-    const unsigned int n   = state.n_points();
+    const double       rho = context.material.density();
+    const unsigned int n   = state->n_points();
 
     // Per point: B = I - gamma r_Y, and the pieces of the condensed system.
     std::vector<double> B(m * m), coefficient(n), rhs_weight(n), BinvrT(n * m);
@@ -332,7 +366,7 @@ namespace ember
                   for (unsigned int j = 0; j < k; ++j)
                     local(i, j) += w * c.values(i, q) * c.values(j, q);
               }
-            heat.constraint_set().distribute_local_to_global(local, c.dof_indices, newton_matrix);
+            heat_operator->constraints().distribute_local_to_global(local, c.dof_indices, newton_matrix);
           }
         newton_matrix.compress(dealii::VectorOperation::add);
         // Distribution gave fixed rows a diagonal of the reaction part too;
@@ -401,13 +435,13 @@ namespace ember
     ode->jacobian_times_vector =
       [this](const VectorType &v, VectorType &Jv, const double, const VectorType &, const VectorType &) -> int {
       // J v = (-K v_T + int v rho (q_T v_T + q_Y v_Y), r_T v_T + r_Y v_Y).
-      const double        rho = heat.density_value();
-      std::vector<double> vT, w(state.n_points());
+      const double        rho = context.material.density();
+      std::vector<double> vT, w(state->n_points());
       temperature_at_points(v.block(0), vT);
       {
         const LocalRead vY(v.block(1));
         LocalWrite      JY(Jv.block(1));
-        for (unsigned int p = 0; p < state.n_points(); ++p)
+        for (unsigned int p = 0; p < state->n_points(); ++p)
           {
             w[p] = q_T[p] * vT[p];
             for (unsigned int i = 0; i < m; ++i)
@@ -505,26 +539,62 @@ namespace ember
       {
         std::ostringstream message;
         message << "chemistry: monolithic ARKODE could not advance from t = " << t0 << " s to " << t1
-                << " s (peak temperature " << heat.temperature().max() << " K at the start of the step): "
+                << " s (peak temperature " << temperature->coefficients().max() << " K at the start of the step): "
                 << deal_ii_message(e) << "; loosen Chemistry/ARKODE tolerances, shorten Time/Time step "
-                << "or use Chemistry/Coupling = strang";
+                << "or use Coupling/Heat and chemistry/Scheme = strang";
         throw RunError(message.str());
       }
   }
 
   template <int dim>
-  double
+  void
   MonolithicThermalChemistry<dim>::advance(const double t, const double dt)
+  {
+    // Another physics changed the field since our last step (mechanics gave
+    // it heat): ARKODE, which would go on from its own copy of the state,
+    // starts again from the field as it is now.
+    if (temperature->version() != version_seen)
+      restart = true;
+    std::vector<double> before(state->n_points());
+    for (unsigned int p = 0; p < state->n_points(); ++p)
+      before[p] = state->mass_fraction(p, 0);
+    const double crossing = integrate_step(t, dt);
+    version_seen          = temperature->version();
+    if (crossing >= 0)
+      ignition->crossing_found = crossing;
+    book_reaction_heat(before);
+  }
+
+  template <int dim>
+  void
+  MonolithicThermalChemistry<dim>::book_reaction_heat(const std::vector<double> &before)
+  {
+    // Only a one-step depleting model tells its heat from the burnt mass.
+    if (!(model->depletes() && m == 1))
+      return;
+    double burnt = 0;
+    for (const CellShape &c : cells)
+      for (unsigned int q = 0; q < c.JxW.size(); ++q)
+        burnt += (before[c.first_point + q] - state->mass_fraction(c.first_point + q, 0)) * c.JxW[q];
+    const double heat =
+      context.material.density() * model->complete_heat_release() * dealii::Utilities::MPI::sum(burnt, context.domain.communicator());
+    released += heat;
+    temperature->book("reaction heat", heat);
+  }
+
+  template <int dim>
+  double
+  MonolithicThermalChemistry<dim>::integrate_step(const double t, const double dt)
   {
     const MPI_Comm comm = context.domain.communicator();
     update_load(t);
     VectorType y(partitioning, comm);
-    y.block(0) = heat.temperature();
+    y.block(0) = temperature->owned_coefficients();
     {
       LocalWrite Y(y.block(1));
-      for (unsigned int p = 0; p < state.n_points(); ++p)
+      for (unsigned int p = 0; p < state->n_points(); ++p)
         for (unsigned int i = 0; i < m; ++i)
-          Y[p * m + i] = state.point(p)[1 + i];
+          Y[p * m + i] = state->mass_fraction(p, i);
     }
     y.compress(dealii::VectorOperation::insert);
 
@@ -568,11 +638,11 @@ namespace ember
         restart  = true;
       }
     read_counters();
-    heat.set_temperature(y.block(0));
+    temperature->set(y.block(0));
     const LocalRead Y(y.block(1));
-    for (unsigned int p = 0; p < state.n_points(); ++p)
+    for (unsigned int p = 0; p < state->n_points(); ++p)
       for (unsigned int i = 0; i < m; ++i)
-        state.point(p)[1 + i] = std::min(std::max(Y[p * m + i], 0.0), 1.0);
+        state->mass_fraction(p, i) = std::min(std::max(Y[p * m + i], 0.0), 1.0);
     return crossing;
   }
 
@@ -602,6 +672,17 @@ namespace ember
     // One system for all ranks: steps, RHS evaluations and Newton iterations
     // are the same on every rank; linear iterations too (one solve).
     return counters;
+  }
+
+  template <int dim>
+  void
+  MonolithicThermalChemistry<dim>::write_results(JsonValue &results) const
+  {
+    const PointReactors::Statistics total = statistics();
+    results["arkode"]                     = total.to_json();
+    context.log << "  heat and chemistry: monolithic ARKODE " << total.to_string() << std::endl;
+    if (model->depletes() && m == 1)
+      results["chemical_heat"] = released;
   }
 
   template class MonolithicThermalChemistry<2>;

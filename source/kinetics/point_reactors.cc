@@ -4,7 +4,7 @@
 
 #include <ember/base/input_error.h>
 #include <ember/base/scene.h>
-#include <ember/physics/chemistry/point_reactors.h>
+#include <ember/kinetics/point_reactors.h>
 
 #include <algorithm>
 #include <cmath>
@@ -149,6 +149,19 @@ namespace ember
     : model(model)
     , settings(settings)
   {}
+
+  PointReactors::Settings
+  PointReactors::settings_of_scene(const Scene &scene)
+  {
+    Settings settings;
+    settings.method             = scene.get("Chemistry/Integrator");
+    settings.fixed_steps        = scene.get_integer("Chemistry/Backward Euler steps");
+    settings.relative_tolerance = scene.get_positive_double("Chemistry/ARKODE/Relative tolerance");
+    settings.absolute_tolerance = scene.get_positive_double("Chemistry/ARKODE/Absolute tolerance");
+    settings.maximum_order      = scene.get_integer("Chemistry/ARKODE/Maximum order");
+    settings.points_per_batch   = scene.get_integer("Chemistry/ARKODE/Points per batch");
+    return settings;
+  }
 
   unsigned int
   PointReactors::stride() const

@@ -4,7 +4,7 @@
 #include <deal.II/lac/vector.h>
 
 #include <ember/base/json_writer.h>
-#include <ember/physics/chemistry/reaction_model.h>
+#include <ember/kinetics/reaction_model.h>
 
 #include <limits>
 #include <string>
@@ -12,6 +12,8 @@
 
 namespace ember
 {
+  class Scene;
+
   /**
    * Solve the small dense system A x = b (@p n x @p n, row-major; A is
    * overwritten, x replaces b) by Gaussian elimination with partial
@@ -126,6 +128,13 @@ namespace ember
       Statistics
       sum(MPI_Comm comm) const;
     };
+
+    /**
+     * The integrator settings of the scene's Chemistry section: Integrator,
+     * Backward Euler steps and the ARKODE subsection (no temperature ceiling).
+     */
+    static Settings
+    settings_of_scene(const Scene &scene);
 
     PointReactors(const ReactionModel &model, const Settings &settings);
 

@@ -5,19 +5,22 @@
 #include <deal.II/lac/petsc_vector.h>
 #include <deal.II/sundials/arkode.h>
 
-#include <ember/discretization/quadrature_point_state.h>
+#include <ember/coupling/coupling.h>
 #include <ember/discretization/shape_data.h>
-#include <ember/physics/chemistry/point_reactors.h>
-#include <ember/physics/physics.h>
+#include <ember/kinetics/ignition.h>
+#include <ember/kinetics/point_reactors.h>
+#include <ember/kinetics/reactor_states.h>
 
 #include <memory>
 #include <vector>
 
 namespace ember
 {
-  template <int dim>
-  class HeatConduction;
   class LinearSolver;
+  template <int dim>
+  class ThermalField;
+  template <int dim>
+  class ThermalOperator;
 
   /**
    * The temperature field and the reaction progress at every quadrature
@@ -36,53 +39,51 @@ namespace ember
    *         = b_T + gamma int v rho q_Y B^-1 b_Y,
    * assembled with heat's sparsity and solved by PETSc (heat's linear solver
    * settings, GMRES since it may be indefinite near runaway).
+   *
+   * As a coupling of heat and chemistry it takes over both: it reads heat's
+   * operator (fields::heat_operator), integrates the temperature field
+   * (fields::temperature) and the reacting points' mass fractions
+   * (fields::reactor_states) together, and stops a step at the ignition
+   * temperature, reporting the crossing (fields::ignition). When the field
+   * changed from outside since its last step (mechanics gave it heat), it
+   * starts again from the field as it is.
    */
   template <int dim>
-  class MonolithicThermalChemistry
+  class MonolithicThermalChemistry : public Coupling<dim>
   {
   public:
-    MonolithicThermalChemistry(const SimulationContext<dim> &   context,
-                               HeatConduction<dim> &            heat,
-                               const ReactionModel &            model,
-                               const PointReactors::Settings &  settings,
-                               QuadraturePointState &           state);
-    ~MonolithicThermalChemistry();
+    explicit MonolithicThermalChemistry(const SimulationContext<dim> &context);
+    ~MonolithicThermalChemistry() override;
 
-    /**
-     * Advance heat's temperature and the mass fractions in @p state from t
-     * to t + dt. With a stop temperature, a step that would pass it ends
-     * just before the crossing, whose time is returned (-1: no crossing).
-     */
-    double
-    advance(double t, double dt);
-
-    /** End steps at the moment the peak temperature reaches @p T (0: never). */
+    std::string
+    name() const override;
     void
-    set_stop_temperature(const double T)
-    {
-      stop_temperature = T;
-    }
-
-    /** Start afresh at the next advance() (the state was reset from outside). */
+    connect() override;
+    std::vector<std::string>
+    takes_over() const override;
+    std::string
+    describe_step() const override;
+    /** Advance the temperature and the mass fractions from t to t + dt. */
     void
-    restart_integrator()
-    {
-      restart = true;
-    }
-
-    /** Counters summed over the ranks. */
-    PointReactors::Statistics
-    statistics() const;
+    advance(double t, double dt) override;
+    void
+    write_results(JsonValue &results) const override;
 
   private:
     using VectorType = dealii::PETScWrappers::MPI::BlockVector;
 
     const SimulationContext<dim> &context;
-    HeatConduction<dim> &         heat;
-    const ReactionModel &         model;
+    ThermalField<dim> *           temperature   = nullptr;
+    ThermalOperator<dim> *        heat_operator = nullptr;
+    const ReactionModel *         model         = nullptr;
+    ReactorStates *               state         = nullptr;
+    IgnitionRecord *              ignition      = nullptr;
     PointReactors::Settings       settings;
-    QuadraturePointState &        state;
-    unsigned int                  m; ///< species
+    unsigned int                  m = 0; ///< species
+    /** The field's version after our last step: another change restarts the integrator. */
+    unsigned long version_seen = 0;
+    /** Reaction heat of the steps so far (J), one-step depleting models only. */
+    double released = 0;
 
     /** Shape values of heat's basis at each owned cell, computed once. */
     struct CellShape
@@ -132,6 +133,19 @@ namespace ember
     /** Integrate @p y from @p t0 to @p t1 (throws IgnitionReached). */
     void
     integrate(VectorType &y, double t0, double t1);
+    /**
+     * One step of the system from t to t + dt; a step that would pass the
+     * stop temperature ends just before the crossing, whose time is
+     * returned (-1: no crossing).
+     */
+    double
+    integrate_step(double t, double dt);
+    /** Book the reaction heat of the step (mass fractions @p before) in the field's ledger. */
+    void
+    book_reaction_heat(const std::vector<double> &before);
+    /** Counters summed over the ranks. */
+    PointReactors::Statistics
+    statistics() const;
 
     void
     update_load(double t);

@@ -38,6 +38,10 @@ namespace ember
    * runaway can still be seen, so it biases T_c upward. The log reports the
    * longest ignition time observed to make that visible.
    */
+  /** Whether the scene asks for it (chemistry enabled, Chemistry/Criticality/Search = transient). */
+  bool
+  wants_transient_criticality_search(const Scene &scene);
+
   template <int dim>
   int
   search_transient_criticality(const Scene &scene, const RunOptions &options, MPI_Comm comm);

@@ -1,5 +1,6 @@
+#include <ember/base/patterns.h>
 #include <ember/base/scene.h>
-#include <ember/physics/chemistry/reaction_model.h>
+#include <ember/kinetics/reaction_model.h>
 
 #include <boost/math/special_functions/expint.hpp>
 
@@ -20,19 +21,19 @@ namespace ember
                       "zero order: Frank-Kamenetskii kinetics without depletion; one step: "
                       "d lambda/dt = -Z lambda^n exp(-Ta/T) with depletion; multi step: the "
                       "mechanism of the Mechanism subsection.");
-    prm.declare_entry("Pre-exponential factor", "5.0e19", Double(), "Z (1/s) of the zero-order or one-step model; must be positive.");
+    prm.declare_entry("Pre-exponential factor", "5.0e19", ember::Patterns::Positive(), "Z (1/s) of the zero-order or one-step model; must be positive.");
     prm.declare_entry("Activation temperature",
                       "2.652e4",
-                      Double(),
+                      ember::Patterns::Positive(),
                       "Ta = E/R (K) of the zero-order or one-step model; must be positive.");
     prm.declare_entry("Heat of reaction",
                       "5.5e6",
-                      Double(),
+                      Double(0),
                       "dH released per unit mass reacted (J/kg) by the zero-order or one-step model; >= 0.");
-    prm.declare_entry("Reaction order", "1", Double(), "n of the one-step model; >= 0.");
+    prm.declare_entry("Reaction order", "1", Double(0), "n of the one-step model; >= 0.");
     prm.declare_entry("Frank-Kamenetskii reference temperature",
                       "0",
-                      Double(),
+                      Double(0),
                       "T_r > 0: replace exp(-Ta/T) by exp(-Ta/T_r) exp(Ta (T - T_r)/T_r^2), the "
                       "exponential approximation of Frank-Kamenetskii theory (T_r is usually the "
                       "ambient temperature); 0: full Arrhenius kinetics.");

@@ -1,0 +1,93 @@
+#pragma once
+
+#include <deal.II/grid/tria.h>
+
+#include <vector>
+
+namespace ember
+{
+  /**
+   * A value of type @p T at each quadrature point of the locally owned cells,
+   * stored contiguously cell after cell (in active-cell order), as step-18
+   * keeps its point history: a physics' typed point state (a struct with
+   * named members) instead of offsets into an array of doubles.
+   */
+  template <typename T>
+  class QuadraturePointData
+  {
+  public:
+    /** @p n_points_per_cell values @p initial at each locally owned cell. */
+    template <int dim>
+    void
+    reinit(const dealii::Triangulation<dim> &triangulation, const unsigned int n_points_per_cell, const T &initial = T())
+    {
+      points_per_cell = n_points_per_cell;
+      offsets.assign(triangulation.n_active_cells(), static_cast<unsigned int>(-1));
+      unsigned int n = 0;
+      for (const auto &cell : triangulation.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            offsets[cell->active_cell_index()] = n;
+            n += n_points_per_cell;
+          }
+      values.assign(n, initial);
+    }
+
+    template <class CellIterator>
+    T &
+    at(const CellIterator &cell, const unsigned int q)
+    {
+      return values[offsets[cell->active_cell_index()] + q];
+    }
+    template <class CellIterator>
+    const T &
+    at(const CellIterator &cell, const unsigned int q) const
+    {
+      return values[offsets[cell->active_cell_index()] + q];
+    }
+
+    /** Point @p p of this rank, in the order of at(). */
+    T &
+    operator[](const unsigned int p)
+    {
+      return values[p];
+    }
+    const T &
+    operator[](const unsigned int p) const
+    {
+      return values[p];
+    }
+
+    unsigned int
+    size() const
+    {
+      return values.size();
+    }
+
+    typename std::vector<T>::iterator
+    begin()
+    {
+      return values.begin();
+    }
+    typename std::vector<T>::iterator
+    end()
+    {
+      return values.end();
+    }
+    typename std::vector<T>::const_iterator
+    begin() const
+    {
+      return values.begin();
+    }
+    typename std::vector<T>::const_iterator
+    end() const
+    {
+      return values.end();
+    }
+
+  private:
+    unsigned int              points_per_cell = 0;
+    std::vector<unsigned int> offsets;
+    std::vector<T>            values;
+  };
+} // namespace ember

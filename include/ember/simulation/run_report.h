@@ -1,0 +1,71 @@
+#pragma once
+
+#include <deal.II/base/conditional_ostream.h>
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/timer.h>
+
+#include <ember/base/json_writer.h>
+
+#include <chrono>
+#include <exception>
+#include <memory>
+#include <string>
+
+namespace ember
+{
+  class Scene;
+  struct RunOptions;
+
+  /**
+   * The frame of a run or of a study of runs: its output folder (a summary
+   * left by an earlier run removed, so it cannot pass for this one's), the
+   * screen log, the timers, and summary.json at the end, "completed" with
+   * the timers and results or "failed" with the message.
+   */
+  class RunReport
+  {
+  public:
+    RunReport(const Scene &scene, const RunOptions &options, unsigned int dim, MPI_Comm comm);
+
+    /** "Ember <version>: scene <file>, <dim>d[, N MPI ranks]" and the enabled physics. */
+    void
+    print_header() const;
+
+    dealii::ConditionalOStream &
+    log();
+    dealii::TimerOutput &
+    timer();
+    const std::string &
+    directory() const;
+    /** summary.json as it grows; its head is written at construction. */
+    JsonValue &
+    summary();
+
+    /** summary.json of a run that failed with @p error, and the results it reached. */
+    void
+    write_failure(const std::exception &error, const JsonValue &results);
+
+    /** summary.json of a completed run; the timed sections on screen. */
+    void
+    write_completion(const JsonValue &results, unsigned long n_unknowns);
+
+    /** summary.json of a completed study of runs (its runs have summaries of their own). */
+    void
+    write_study_completion(const JsonValue &results);
+
+  private:
+    const Scene &                               scene;
+    const RunOptions &                          options;
+    unsigned int                                dim;
+    MPI_Comm                                    comm;
+    bool                                        root;
+    std::chrono::steady_clock::time_point       start;
+    std::string                                 folder;
+    std::unique_ptr<dealii::ConditionalOStream> screen;
+    std::unique_ptr<dealii::TimerOutput>        timers;
+    JsonValue                                   record;
+
+    double
+    wall_seconds() const;
+  };
+} // namespace ember

@@ -1,0 +1,89 @@
+#include <ember/discretization/shape_cache.h>
+
+namespace ember
+{
+  template <int dim>
+  ShapeCache<dim>::ShapeCache(const Basis<dim> &basis, const unsigned int n_active_cells)
+    : shape_basis(basis)
+    , cells(n_active_cells)
+  {}
+
+  template <int dim>
+  void
+  ShapeCache<dim>::keep_shapes()
+  {
+    keep = true;
+  }
+
+  template <int dim>
+  bool
+  ShapeCache<dim>::keeps_shapes() const
+  {
+    return keep;
+  }
+
+  template <int dim>
+  const ShapeData<dim> &
+  ShapeCache<dim>::cell(const cell_iterator &cell, ShapeData<dim> &scratch) const
+  {
+    if (!keep)
+      {
+        shape_basis.reinit(cell, scratch);
+        return scratch;
+      }
+    auto &kept = cells[cell->active_cell_index()];
+    if (!kept)
+      {
+        kept = std::make_unique<ShapeData<dim>>();
+        shape_basis.reinit(cell, *kept);
+      }
+    return *kept;
+  }
+
+  template <int dim>
+  const ShapeData<dim> &
+  ShapeCache<dim>::face(const cell_iterator &cell, const unsigned int face, ShapeData<dim> &scratch) const
+  {
+    if (!keep)
+      {
+        shape_basis.reinit_face(cell, face, scratch);
+        return scratch;
+      }
+    const unsigned int key = cell->active_cell_index() * dealii::GeometryInfo<dim>::faces_per_cell + face;
+    auto               it  = faces.find(key);
+    if (it == faces.end())
+      {
+        it = faces.emplace(key, ShapeData<dim>()).first;
+        shape_basis.reinit_face(cell, face, it->second);
+      }
+    return it->second;
+  }
+
+  template <int dim>
+  const ShapeData<dim> &
+  ShapeCache<dim>::cell(const cell_iterator &cell) const
+  {
+    AssertThrow(keep, dealii::ExcMessage("internal error: shape data asked for as kept, but the scene keeps none"));
+    ShapeData<dim> unused;
+    return this->cell(cell, unused);
+  }
+
+  template <int dim>
+  const ShapeData<dim> &
+  ShapeCache<dim>::face(const cell_iterator &cell, const unsigned int face) const
+  {
+    AssertThrow(keep, dealii::ExcMessage("internal error: shape data asked for as kept, but the scene keeps none"));
+    ShapeData<dim> unused;
+    return this->face(cell, face, unused);
+  }
+
+  template <int dim>
+  const Basis<dim> &
+  ShapeCache<dim>::basis() const
+  {
+    return shape_basis;
+  }
+
+  template class ShapeCache<2>;
+  template class ShapeCache<3>;
+} // namespace ember

@@ -1,0 +1,421 @@
+// The force evaluation of explicit dynamics, one term a function: the
+// kinematics of a cell, the material update at its points, the bulk
+// viscosity, the internal force, the boundary forces, and what the rank sums
+// afterwards (energies, the stable step and its checks).
+
+#include <ember/base/input_error.h>
+#include <ember/discretization/discretization.h>
+#include <ember/geometry/domain.h>
+#include <ember/physics/mechanics/mechanics.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace ember
+{
+  namespace
+  {
+    template <int dim>
+    std::string
+    point_to_string(const dealii::Point<dim> &p)
+    {
+      std::ostringstream s;
+      s.precision(6);
+      s << "(";
+      for (unsigned int d = 0; d < dim; ++d)
+        s << (d > 0 ? ", " : "") << p[d];
+      s << ")";
+      return s.str();
+    }
+  } // namespace
+
+  template <int dim>
+  void
+  Mechanics<dim>::compute_forces(const double t, const double dt)
+  {
+    dealii::TimerOutput::Scope scope(context.timer, "mechanics: forces");
+    for (unsigned int c = 0; c < dim; ++c)
+      {
+        internal_force[c] = 0;
+        boundary_force[c] = 0;
+        traction[c]->set_time(t);
+      }
+
+    CellState                            s;
+    ForceTotals                          totals;
+    std::array<std::vector<double>, dim> f_local, b_local;
+    for (const auto &cell : context.domain.triangulation().active_cell_iterators())
+      if (cell->is_locally_owned() && totals.failure.empty())
+        {
+          const ShapeData<dim> &data = cell_shape(cell);
+          if (!cell_kinematics(cell, data, s, totals) || !update_material(cell, data, dt, s, totals))
+            continue;
+          if (use_mean_dilatation)
+            MeanDilatation::effective_stresses(s.F,
+                                               s.F_material,
+                                               s.W,
+                                               geometry == MechanicsGeometry::plane_strain ? 2 : 3,
+                                               s.P);
+          add_bulk_viscosity(cell, dt, s, totals);
+          add_internal_force(data, s, f_local);
+          add_boundary_forces(cell, data, s, b_local, totals);
+          for (unsigned int c = 0; c < dim; ++c)
+            {
+              internal_force[c].add(data.dof_indices, f_local[c]);
+              boundary_force[c].add(data.dof_indices, b_local[c]);
+            }
+        }
+    finish_forces(t, totals);
+  }
+
+  template <int dim>
+  bool
+  Mechanics<dim>::cell_kinematics(const cell_iterator & cell,
+                                  const ShapeData<dim> &data,
+                                  CellState &           s,
+                                  ForceTotals &         totals) const
+  {
+    const unsigned int n  = data.n_dofs();
+    const unsigned int nq = data.n_points();
+    const auto &       positions = cell_relevant[cell->active_cell_index()];
+    for (unsigned int c = 0; c < dim; ++c)
+      {
+        s.u[c].resize(n);
+        for (unsigned int i = 0; i < n; ++i)
+          s.u[c][i] = relevant_u[c][positions[i]];
+      }
+    // F at the points; a fold (J <= 0) or a NaN ends the run.
+    s.F.resize(nq);
+    s.W.resize(nq);
+    for (unsigned int q = 0; q < nq; ++q)
+      {
+        dealii::Tensor<2, dim> grad_u;
+        double                 u_r = 0;
+        for (unsigned int i = 0; i < n; ++i)
+          {
+            for (unsigned int c = 0; c < dim; ++c)
+              grad_u[c] += s.u[c][i] * data.gradients(i, q);
+            u_r += s.u[0][i] * data.values(i, q);
+          }
+        s.F[q]         = embedded_deformation_gradient<dim>(geometry, grad_u, u_r, data.points[q][0]);
+        s.W[q]         = data.JxW[q];
+        const double J = dealii::determinant(s.F[q]);
+        if (!(J > 0) || !std::isfinite(J))
+          totals.failure =
+            "det F = " + std::to_string(J) + " at the point " + point_to_string(data.points[q]) + " (reference position)";
+      }
+    if (!totals.failure.empty())
+      return false;
+    const unsigned int m = geometry == MechanicsGeometry::plane_strain ? 2 : 3;
+    s.F_material         = use_mean_dilatation ? MeanDilatation::modified_gradients(s.F, s.W, m) : s.F;
+    s.h                  = cell->minimum_vertex_distance();
+    return true;
+  }
+
+  template <int dim>
+  bool
+  Mechanics<dim>::update_material(const cell_iterator & cell,
+                                  const ShapeData<dim> &data,
+                                  const double          dt,
+                                  CellState &           s,
+                                  ForceTotals &         totals)
+  {
+    const unsigned int nq = data.n_points();
+    s.P.resize(nq);
+    // The cell's current length and fastest wave, for the bulk viscosity.
+    s.stretch    = std::numeric_limits<double>::max();
+    s.wave_speed = 0;
+    for (unsigned int q = 0; q < nq; ++q)
+      {
+        MechanicsPoint & point = points.at(cell, q);
+        MaterialResponse response;
+        try
+          {
+            response = material->update(s.F_material[q], dt, point.temperature, material_state.at(cell, q));
+          }
+        catch (const std::exception &e)
+          {
+            totals.failure = std::string(e.what()) + " at the point " + point_to_string(data.points[q]);
+            return false;
+          }
+        s.P[q] = response.first_piola_kirchhoff;
+        if (!std::isfinite(s.P[q].norm()) || !(response.wave_speed > 0) || !std::isfinite(response.wave_speed))
+          {
+            totals.failure = "the stress or wave speed is not finite at the point " + point_to_string(data.points[q]);
+            return false;
+          }
+        point.stored_energy_density = response.stored_energy;
+        point.dissipated_energy_density += response.dissipated_energy;
+        if (temperature == nullptr)
+          point.temperature +=
+            plastic_work_to_heat * response.dissipated_energy / (material->density() * specific_heat);
+        point.equivalent_plastic_strain = response.equivalent_plastic_strain;
+        totals.stored += s.W[q] * response.stored_energy;
+        totals.dissipated += s.W[q] * point.dissipated_energy_density;
+        totals.plastic = std::max(totals.plastic, response.equivalent_plastic_strain);
+
+        // The current length of the cell in its most compressed in-plane
+        // direction: h0 times the smallest principal stretch.
+        const double stretch   = smallest_principal_stretch<dim>(s.F[q]);
+        const double step_here = s.h * stretch / response.wave_speed;
+        if (step_here < totals.step)
+          {
+            totals.step       = step_here;
+            totals.step_place = data.points[q];
+          }
+        s.stretch    = std::min(s.stretch, stretch);
+        s.wave_speed = std::max(s.wave_speed, response.wave_speed);
+      }
+    return true;
+  }
+
+  template <int dim>
+  void
+  Mechanics<dim>::add_bulk_viscosity(const cell_iterator &cell, const double dt, CellState &s, ForceTotals &totals)
+  {
+    // One viscous pressure for the whole cell, from the rate of its mean
+    // volume ratio: sum_q W_q q dJ_q is then q d(sum_q W_q J_q), so the work
+    // the viscous stress does is, to first order in the step, the
+    // dissipation booked below.
+    const unsigned int nq     = s.F.size();
+    double             volume = 0, J_mean = 0;
+    for (unsigned int q = 0; q < nq; ++q)
+      {
+        J_mean += s.W[q] * dealii::determinant(s.F[q]);
+        volume += s.W[q];
+      }
+    J_mean /= volume;
+    const double J_before = points.at(cell, 0).previous_cell_volume_ratio;
+    const double rate     = dt > 0 ? std::log(J_mean / J_before) / dt : 0.0;
+    for (unsigned int q = 0; q < nq; ++q)
+      points.at(cell, q).previous_cell_volume_ratio = J_mean;
+    if (!(rate < 0) || (viscosity_quadratic == 0 && viscosity_linear == 0))
+      return;
+
+    const double length = s.h * s.stretch;
+    const double rho    = material->density() / J_mean;
+    const double Q      = viscosity_quadratic * viscosity_quadratic * length * -rate + viscosity_linear * s.wave_speed;
+    const double q_v    = rho * length * Q * -rate; // rho l (C2^2 l e^2 - C1 c e)
+    for (unsigned int q = 0; q < nq; ++q)
+      {
+        // sigma_v = -q I, so P_v = J sigma_v F^-T = -q J F^-T.
+        const double J = dealii::determinant(s.F[q]);
+        s.P[q] -= q_v * J * dealii::transpose(dealii::invert(s.F[q]));
+        MechanicsPoint &point = points.at(cell, q);
+        const double    work  = -q_v * J * rate * dt; // >= 0 per reference volume
+        point.viscous_energy_density += work;
+        point.dissipated_energy_density += work;
+        totals.dissipated += s.W[q] * work;
+        if (temperature == nullptr)
+          point.temperature += work / (material->density() * specific_heat);
+      }
+    // The viscosity shortens the stable step: dt <= l / (Q + sqrt(Q^2 + c^2)).
+    const double step_here = length / (Q + std::sqrt(Q * Q + s.wave_speed * s.wave_speed));
+    if (step_here < totals.step)
+      {
+        totals.step       = step_here;
+        totals.step_place = cell->center();
+      }
+  }
+
+  template <int dim>
+  void
+  Mechanics<dim>::add_internal_force(const ShapeData<dim> &                data,
+                                     const CellState &                     s,
+                                     std::array<std::vector<double>, dim> &f_local) const
+  {
+    const bool axisymmetric = geometry == MechanicsGeometry::axisymmetric;
+    for (unsigned int c = 0; c < dim; ++c)
+      f_local[c].assign(data.n_dofs(), 0.0);
+    for (unsigned int q = 0; q < data.n_points(); ++q)
+      for (unsigned int i = 0; i < data.n_dofs(); ++i)
+        {
+          const auto &g = data.test_gradient(i, q);
+          for (unsigned int c = 0; c < dim; ++c)
+            {
+              double sum = 0;
+              for (unsigned int b = 0; b < dim; ++b)
+                sum += s.P[q][c][b] * g[b];
+              if (axisymmetric && c == 0)
+                sum += s.P[q][2][2] * data.values(i, q) / data.points[q][0];
+              f_local[c][i] -= sum * s.W[q];
+            }
+        }
+  }
+
+  template <int dim>
+  void
+  Mechanics<dim>::add_boundary_forces(const cell_iterator &                 cell,
+                                      const ShapeData<dim> &                data,
+                                      const CellState &                     s,
+                                      std::array<std::vector<double>, dim> &b_local,
+                                      ForceTotals &                         totals) const
+  {
+    const unsigned int n_faces      = dealii::GeometryInfo<dim>::faces_per_cell;
+    const bool         axisymmetric = geometry == MechanicsGeometry::axisymmetric;
+    const double       kappa        = penalty_factor * reference_modulus / s.h;
+    for (unsigned int c = 0; c < dim; ++c)
+      b_local[c].assign(data.n_dofs(), 0.0);
+    for (unsigned int face = 0; face < n_faces; ++face)
+      {
+        if (!cell->face(face)->at_boundary())
+          continue;
+        const auto id        = cell->face(face)->boundary_id();
+        const bool tracted   = traction_ids.count(id) > 0;
+        const bool contact   = contact_ids.count(id) > 0;
+        const bool penalized = !strong_boundaries && (velocity_ids.count(id) + symmetry_ids.count(id) > 0);
+        if (!tracted && !contact && !penalized)
+          continue;
+        const ShapeData<dim> &    face_data = face_shape(cell, face);
+        std::vector<unsigned int> local(face_data.n_dofs());
+        for (unsigned int a = 0; a < face_data.n_dofs(); ++a)
+          local[a] = std::find(data.dof_indices.begin(), data.dof_indices.end(), face_data.dof_indices[a]) -
+                     data.dof_indices.begin();
+
+        // The first Piola traction P N of a penalized boundary comes from the
+        // cell's mean effective stress: exact for homogeneous states, which
+        // is what makes the CRK patch test pass.
+        dealii::Tensor<2, 3> P_mean;
+        if (penalized)
+          {
+            double volume = 0;
+            for (unsigned int q = 0; q < s.P.size(); ++q)
+              {
+                P_mean += s.W[q] * s.P[q];
+                volume += s.W[q];
+              }
+            P_mean /= volume;
+          }
+        const int slot = face_slot[cell->active_cell_index() * n_faces + face];
+        for (unsigned int q = 0; q < face_data.n_points(); ++q)
+          {
+            const dealii::Point<dim> &X  = face_data.points[q];
+            const double              ds = face_data.JxW[q];
+            // On the axis 2 pi R vanishes; a penalty there would hold nothing,
+            // so the penalty (only: the tractions keep the true measure, or
+            // the patch test fails) is weighted by a quarter cell instead.
+            const double ds_penalty =
+              axisymmetric && X[0] < 0.25 * s.h ? face_data.mesh_JxW[q] * 2 * M_PI * 0.25 * s.h : ds;
+            dealii::Tensor<1, dim> u_q;
+            for (unsigned int a = 0; a < face_data.n_dofs(); ++a)
+              for (unsigned int c = 0; c < dim; ++c)
+                u_q[c] += face_data.values(a, q) * s.u[c][local[a]];
+
+            // t acts with the measure ds, t_penalty with ds_penalty.
+            dealii::Tensor<1, dim> t, t_penalty;
+            if (tracted)
+              for (unsigned int c = 0; c < dim; ++c)
+                t[c] += traction[c]->value(X);
+            if (contact)
+              {
+                const double gap = wall.gap(X + u_q);
+                if (gap < 0 || bilateral_wall)
+                  t -= kappa * gap * wall.normal;
+                totals.penetration = std::max(totals.penetration, -gap);
+              }
+            if (penalized)
+              {
+                const auto &           N = face_data.normals[q];
+                dealii::Tensor<1, dim> PN;
+                for (unsigned int c = 0; c < dim; ++c)
+                  for (unsigned int b = 0; b < dim; ++b)
+                    PN[c] += P_mean[c][b] * N[b];
+                if (velocity_ids.count(id) > 0)
+                  {
+                    for (unsigned int c = 0; c < dim; ++c)
+                      if (prescribed_component[c])
+                        {
+                          t[c] += PN[c];
+                          t_penalty[c] -= kappa * (u_q[c] - face_displacement[slot][q][c]);
+                        }
+                  }
+                else
+                  {
+                    t += (PN * N) * N;
+                    t_penalty -= kappa * (u_q * N) * N;
+                  }
+              }
+            for (unsigned int a = 0; a < face_data.n_dofs(); ++a)
+              for (unsigned int c = 0; c < dim; ++c)
+                b_local[c][local[a]] += (t[c] * ds + t_penalty[c] * ds_penalty) * face_data.values(a, q);
+          }
+      }
+  }
+
+  template <int dim>
+  void
+  Mechanics<dim>::finish_forces(const double t, const ForceTotals &totals)
+  {
+    const MPI_Comm comm = context.domain.communicator();
+    // Every rank must learn of a failure on any rank before the next
+    // collective call.
+    for (const auto &message : dealii::Utilities::MPI::all_gather(comm, totals.failure))
+      if (!message.empty())
+        {
+          std::ostringstream s;
+          s << "mechanics: " << message << " at t = " << t
+            << " s; the last good output (fields or time series) is at t = " << last_output_time << " s";
+          throw RunError(s.str());
+        }
+
+    for (unsigned int c = 0; c < dim; ++c)
+      {
+        internal_force[c].compress(dealii::VectorOperation::add);
+        boundary_force[c].compress(dealii::VectorOperation::add);
+        internal_force[c].extract_subvector_to(owned_indices, f[c]);
+        boundary_force[c].extract_subvector_to(owned_indices, f_boundary[c]);
+        for (unsigned int k = 0; k < owned_indices.size(); ++k)
+          f[c][k] += f_boundary[c][k];
+      }
+
+    energy.stored = dealii::Utilities::MPI::sum(totals.stored, comm);
+    // (The dissipated energy includes the viscous work: add_bulk_viscosity
+    // adds it to each point's dissipated energy density.)
+    energy.dissipated       = dealii::Utilities::MPI::sum(totals.dissipated, comm);
+    max_plastic_strain      = std::max(max_plastic_strain, dealii::Utilities::MPI::max(totals.plastic, comm));
+    max_contact_penetration = std::max(max_contact_penetration, dealii::Utilities::MPI::max(totals.penetration, comm));
+    // Penalties stiffen the boundary nodes: a node of mass rho h^d / 2 on a
+    // spring beta rho c^2 h^(d-2) has omega^2 = 2 beta c^2 / h^2, which adds
+    // to the bulk's (2 c / h)^2 (Gershgorin), so the step shrinks by
+    // sqrt(1 + beta / 2).
+    const bool penalties =
+      !contact_ids.empty() || (!strong_boundaries && !(velocity_ids.empty() && symmetry_ids.empty()));
+    const double smallest = dealii::Utilities::MPI::min(totals.step, comm);
+    stable_step           = cfl_safety * smallest / (penalties ? std::sqrt(1 + penalty_factor / 2) : 1.0);
+    if (minimum_step_fraction > 0 && initial_stable_step > 0 && stable_step < minimum_step_fraction * initial_stable_step)
+      {
+        // Name the place on the rank that has it.
+        std::string place;
+        for (const auto &p : dealii::Utilities::MPI::all_gather(
+               comm, totals.step == smallest ? point_to_string(totals.step_place) : std::string()))
+          if (!p.empty() && place.empty())
+            place = p;
+        std::ostringstream s;
+        s << "mechanics: the stable sub-step " << stable_step << " s fell below Mechanics/Minimum step fraction = "
+          << minimum_step_fraction << " of the initial " << initial_stable_step
+          << " s (the material near the reference point " << place << " is crushed) at t = " << t
+          << " s; the last good output (fields or time series) is at t = " << last_output_time << " s";
+        throw RunError(s.str());
+      }
+  }
+
+#define EMBER_INSTANTIATE_FORCES(dim)                                                                          \
+  template void Mechanics<dim>::compute_forces(double, double);                                                \
+  template bool Mechanics<dim>::cell_kinematics(const cell_iterator &, const ShapeData<dim> &, CellState &,    \
+                                                ForceTotals &) const;                                          \
+  template bool Mechanics<dim>::update_material(const cell_iterator &, const ShapeData<dim> &, double,         \
+                                                CellState &, ForceTotals &);                                   \
+  template void Mechanics<dim>::add_bulk_viscosity(const cell_iterator &, double, CellState &, ForceTotals &);  \
+  template void Mechanics<dim>::add_internal_force(const ShapeData<dim> &, const CellState &,                  \
+                                                   std::array<std::vector<double>, dim> &) const;              \
+  template void Mechanics<dim>::add_boundary_forces(const cell_iterator &, const ShapeData<dim> &,             \
+                                                    const CellState &, std::array<std::vector<double>, dim> &, \
+                                                    ForceTotals &) const;                                      \
+  template void Mechanics<dim>::finish_forces(double, const ForceTotals &);
+
+  EMBER_INSTANTIATE_FORCES(2)
+  EMBER_INSTANTIATE_FORCES(3)
+#undef EMBER_INSTANTIATE_FORCES
+} // namespace ember

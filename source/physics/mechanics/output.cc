@@ -1,0 +1,194 @@
+// What explicit dynamics reports: fields for the output, particle clouds,
+// monitored values and summary.json's results (energies, the deformed
+// extent of an impact).
+
+#include <deal.II/base/quadrature_lib.h>
+
+#include <ember/discretization/discretization.h>
+#include <ember/geometry/domain.h>
+#include <ember/io/probes.h>
+#include <ember/physics/mechanics/mechanics.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <limits>
+
+namespace ember
+{
+  namespace
+  {
+    const char *component_names[] = {"x", "y", "z"};
+  }
+
+  template <int dim>
+  void
+  Mechanics<dim>::add_output(dealii::DataOut<dim> &data_out) const
+  {
+    last_output_time = time_now;
+    for (unsigned int c = 0; c < dim; ++c)
+      {
+        basis().add_to_output(data_out, displacement[c], std::string("displacement_") + component_names[c]);
+        owned_work_vector[c].set(owned_indices, v[c]);
+        owned_work_vector[c].compress(dealii::VectorOperation::insert);
+        velocity_output[c] = owned_work_vector[c];
+        basis().add_to_output(data_out, velocity_output[c], std::string("velocity_") + component_names[c]);
+      }
+    // The largest equivalent plastic strain of each cell's points, as cell data.
+    cell_plastic_strain.reinit(context.domain.triangulation().n_active_cells());
+    for (const auto &cell : context.domain.triangulation().active_cell_iterators())
+      if (cell->is_locally_owned())
+        for (unsigned int q = 0; q < basis().cell_quadrature().size(); ++q)
+          cell_plastic_strain[cell->active_cell_index()] =
+            std::max<float>(cell_plastic_strain[cell->active_cell_index()], points.at(cell, q).equivalent_plastic_strain);
+    data_out.add_data_vector(cell_plastic_strain, "plastic_strain", dealii::DataOut<dim>::type_cell_data);
+  }
+
+  template <int dim>
+  void
+  Mechanics<dim>::write_particle_output(const std::string &directory, const unsigned int index) const
+  {
+    // The particle cloud with each displacement component (CRK only), one
+    // folder a component, since the basis writes one field a file.
+    if (basis().interpolates())
+      return;
+    const MPI_Comm comm = context.domain.communicator();
+    for (unsigned int c = 0; c < dim; ++c)
+      {
+        const std::string name   = std::string("displacement_") + component_names[c];
+        const std::string folder = directory + "/particles_" + name;
+        if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
+          std::filesystem::create_directories(folder);
+        MPI_Barrier(comm);
+        basis().write_particles(folder, index, displacement[c], name);
+      }
+  }
+
+  template <int dim>
+  void
+  Mechanics<dim>::deformed_extent(double &length, double &impact_radius) const
+  {
+    const MPI_Comm                comm = context.domain.communicator();
+    const dealii::QTrapezoid<dim> vertices;
+    ShapeData<dim>                data;
+    const unsigned int            n_faces = dealii::GeometryInfo<dim>::faces_per_cell;
+    const unsigned int            axis    = dim - 1;
+    double top = -std::numeric_limits<double>::max(), bottom = -top, radius = 0;
+    for (const auto &cell : context.domain.triangulation().active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          basis().reinit(cell, vertices, data);
+          std::vector<dealii::Point<dim>> on_impact_face;
+          for (unsigned int face = 0; face < n_faces; ++face)
+            if (cell->face(face)->at_boundary() && impact_face_ids.count(cell->face(face)->boundary_id()) > 0)
+              for (unsigned int v = 0; v < dealii::GeometryInfo<dim>::vertices_per_face; ++v)
+                on_impact_face.push_back(cell->face(face)->vertex(v));
+          for (unsigned int q = 0; q < data.n_points(); ++q)
+            {
+              dealii::Point<dim> x = data.points[q];
+              for (unsigned int i = 0; i < data.n_dofs(); ++i)
+                for (unsigned int c = 0; c < dim; ++c)
+                  x[c] += data.values(i, q) * displacement[c](data.dof_indices[i]);
+              top    = std::max(top, x[axis]);
+              bottom = std::min(bottom, x[axis]);
+              const bool impact_face_vertex =
+                std::any_of(on_impact_face.begin(), on_impact_face.end(), [&](const dealii::Point<dim> &p) {
+                  return p.distance(data.points[q]) < 1e-10 * cell->diameter();
+                });
+              if (impact_face_vertex)
+                {
+                  double r = 0;
+                  for (unsigned int d = 0; d + 1 < dim; ++d)
+                    r += x[d] * x[d];
+                  radius = std::max(radius, std::sqrt(r));
+                }
+            }
+        }
+    length        = dealii::Utilities::MPI::max(top, comm) - dealii::Utilities::MPI::min(bottom, comm);
+    impact_radius = dealii::Utilities::MPI::max(radius, comm);
+  }
+
+  template <int dim>
+  std::vector<std::pair<std::string, double>>
+  Mechanics<dim>::monitored_values(const Probes<dim> *probes) const
+  {
+    std::vector<std::pair<std::string, double>> values;
+    last_output_time = time_now;
+    if (probes != nullptr && probes->size() > 0)
+      {
+        // Plastic models also report the equivalent plastic strain at each
+        // probe: that of the nearest quadrature point of the cell around it.
+        // The peak over the body may sit where the solution is not smooth; a
+        // fixed material point can be followed under refinement.
+        std::array<std::vector<double>, dim> u_at;
+        for (unsigned int c = 0; c < dim; ++c)
+          u_at[c] = probes->field_values(displacement[c]);
+        const bool          plastic = material->n_state_variables() > 0;
+        std::vector<double> eps_p;
+        if (plastic)
+          eps_p = probes->point_values([&](const cell_iterator &cell, const unsigned int q) {
+            return points.at(cell, q).equivalent_plastic_strain;
+          });
+        for (unsigned int p = 0; p < probes->size(); ++p)
+          {
+            for (unsigned int c = 0; c < dim; ++c)
+              values.emplace_back(std::string("u_") + component_names[c] + "(p" + std::to_string(p + 1) + ")",
+                                  u_at[c][p]);
+            if (plastic)
+              values.emplace_back("eps_p(p" + std::to_string(p + 1) + ")", eps_p[p]);
+          }
+      }
+    values.emplace_back("kinetic_energy", energy.kinetic);
+    values.emplace_back("stored_energy", energy.stored);
+    values.emplace_back("dissipated_energy", energy.dissipated);
+    values.emplace_back("external_work", energy.external_work);
+    values.emplace_back("energy_balance_error", energy.relative_balance_error());
+    values.emplace_back("max_plastic_strain", max_plastic_strain);
+    return values;
+  }
+
+  template <int dim>
+  void
+  Mechanics<dim>::write_results(JsonValue &results) const
+  {
+    const MPI_Comm comm                   = context.domain.communicator();
+    results["mechanics_unknowns"]         = static_cast<unsigned long>(n_unknowns());
+    results["mechanics_substeps"]         = n_substeps;
+    results["mechanics_smallest_substep"] = smallest_step;
+    results["max_energy_balance_error"]   = max_energy_error;
+    // The temperature the points see (K): their adiabatic update, or the field's.
+    // And the part of the dissipated energy that the bulk viscosity did.
+    double T_max = -std::numeric_limits<double>::max(), viscous = 0;
+    for (const auto &cell : context.domain.triangulation().active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          const ShapeData<dim> &data = cell_shape(cell);
+          for (unsigned int q = 0; q < data.n_points(); ++q)
+            {
+              T_max = std::max(T_max, points.at(cell, q).temperature);
+              viscous += data.JxW[q] * points.at(cell, q).viscous_energy_density;
+            }
+        }
+    results["max_point_temperature"] = dealii::Utilities::MPI::max(T_max, comm);
+    results["viscous_dissipation"]   = dealii::Utilities::MPI::sum(viscous, comm);
+    if (!impact_face_ids.empty())
+      {
+        double length, radius;
+        deformed_extent(length, radius);
+        results["final_length"]    = length;
+        results["mushroom_radius"] = radius;
+      }
+    if (!contact_ids.empty())
+      results["max_contact_penetration"] = max_contact_penetration;
+  }
+
+#define EMBER_INSTANTIATE_OUTPUT(dim)                                                                            \
+  template void Mechanics<dim>::add_output(dealii::DataOut<dim> &) const;                                        \
+  template void Mechanics<dim>::write_particle_output(const std::string &, unsigned int) const;                  \
+  template void Mechanics<dim>::deformed_extent(double &, double &) const;                                       \
+  template std::vector<std::pair<std::string, double>> Mechanics<dim>::monitored_values(const Probes<dim> *) const; \
+  template void Mechanics<dim>::write_results(JsonValue &) const;
+
+  EMBER_INSTANTIATE_OUTPUT(2)
+  EMBER_INSTANTIATE_OUTPUT(3)
+#undef EMBER_INSTANTIATE_OUTPUT
+} // namespace ember
