@@ -383,7 +383,8 @@ namespace ember
     rhs_T += b.block(0);
     try
       {
-        dealii::TimerOutput::Scope scope(context.timer, "chemistry: Newton solve");
+        dealii::TimerOutput::Scope scope(context.timer, "heat and chemistry: Newton solve");
+        x.block(0) = 0; // from zero: the tolerance is then relative to the right-hand side
         counters.linear_iterations += newton_solver->solve(newton_matrix, x.block(0), rhs_T, rebuild, false);
       }
     catch (const RunError &)
@@ -397,6 +398,57 @@ namespace ember
     for (unsigned int p = 0; p < n; ++p)
       for (unsigned int i = 0; i < m; ++i)
         xY[p * m + i] = BinvbY[p * m + i] + gamma * BinvrT[p * m + i] * xT[p];
+    return 0;
+  }
+
+  template <int dim>
+  void
+  MonolithicThermalChemistry<dim>::jacobian_times(const VectorType &v, VectorType &Jv)
+  {
+    // J v = (-K v_T + int v rho (q_T v_T + q_Y v_Y), r_T v_T + r_Y v_Y).
+    const double        rho = context.material.density();
+    std::vector<double> vT, w(state->n_points());
+    temperature_at_points(v.block(0), vT);
+    {
+      const LocalRead vY(v.block(1));
+      LocalWrite      JY(Jv.block(1));
+      for (unsigned int p = 0; p < state->n_points(); ++p)
+        {
+          w[p] = q_T[p] * vT[p];
+          for (unsigned int i = 0; i < m; ++i)
+            {
+              w[p] += q_Y[p * m + i] * vY[p * m + i];
+              double sum = r_T[p * m + i] * vT[p];
+              for (unsigned int j = 0; j < m; ++j)
+                sum += r_Y[p * m * m + i * m + j] * vY[p * m + j];
+              JY[p * m + i] = sum;
+            }
+          w[p] *= rho;
+        }
+    }
+    dealii::PETScWrappers::MPI::Vector reaction(load);
+    integrate_point_values(w, reaction);
+    stiffness.vmult(Jv.block(0), v.block(0));
+    Jv.block(0) *= -1.0;
+    Jv.block(0) += reaction;
+  }
+
+  template <int dim>
+  int
+  MonolithicThermalChemistry<dim>::solve_mass_system(VectorType &x, const VectorType &b)
+  {
+    try
+      {
+        // From zero: the tolerance is then relative to b.
+        x.block(0) = 0;
+        mass_solver->solve(mass, x.block(0), b.block(0), !mass_solver_ready, true);
+        mass_solver_ready = true;
+      }
+    catch (const RunError &)
+      {
+        return 1; // ARKODE retries with a smaller step
+      }
+    x.block(1) = b.block(1);
     return 0;
   }
 
@@ -424,7 +476,7 @@ namespace ember
     ode = std::make_unique<ARKode>(data, context.domain.communicator());
     ode->implicit_function = [this](const double time, const VectorType &u, VectorType &f) -> int {
       update_load(time);
-      dealii::TimerOutput::Scope scope(context.timer, "chemistry: right-hand side");
+      dealii::TimerOutput::Scope scope(context.timer, "heat and chemistry: right-hand side");
       return guard.check(rhs(u, f), ode->get_arkode_memory(), time);
     };
     // Called before every Newton solve, at the current iterate.
@@ -434,32 +486,7 @@ namespace ember
     };
     ode->jacobian_times_vector =
       [this](const VectorType &v, VectorType &Jv, const double, const VectorType &, const VectorType &) -> int {
-      // J v = (-K v_T + int v rho (q_T v_T + q_Y v_Y), r_T v_T + r_Y v_Y).
-      const double        rho = context.material.density();
-      std::vector<double> vT, w(state->n_points());
-      temperature_at_points(v.block(0), vT);
-      {
-        const LocalRead vY(v.block(1));
-        LocalWrite      JY(Jv.block(1));
-        for (unsigned int p = 0; p < state->n_points(); ++p)
-          {
-            w[p] = q_T[p] * vT[p];
-            for (unsigned int i = 0; i < m; ++i)
-              {
-                w[p] += q_Y[p * m + i] * vY[p * m + i];
-                double sum = r_T[p * m + i] * vT[p];
-                for (unsigned int j = 0; j < m; ++j)
-                  sum += r_Y[p * m * m + i * m + j] * vY[p * m + j];
-                JY[p * m + i] = sum;
-              }
-            w[p] *= rho;
-          }
-      }
-      dealii::PETScWrappers::MPI::Vector reaction(load);
-      integrate_point_values(w, reaction);
-      stiffness.vmult(Jv.block(0), v.block(0));
-      Jv.block(0) *= -1.0;
-      Jv.block(0) += reaction;
+      jacobian_times(v, Jv);
       return 0;
     };
     ode->solve_linearized_system = [this](dealii::SUNDIALS::SundialsOperator<VectorType> &,
@@ -482,19 +509,7 @@ namespace ember
                              dealii::SUNDIALS::SundialsPreconditioner<VectorType> &,
                              VectorType &      x,
                              const VectorType &b,
-                             double) -> int {
-      try
-        {
-          mass_solver->solve(mass, x.block(0), b.block(0), !mass_solver_ready, true);
-          mass_solver_ready = true;
-        }
-      catch (const RunError &)
-        {
-          return 1;
-        }
-      x.block(1) = b.block(1);
-      return 0;
-    };
+                             double) -> int { return solve_mass_system(x, b); };
     ode->output_step  = [](const double, const VectorType &, const unsigned int) {};
     // Steps no longer than the scene's: the wrapper lets ARKODE run past a
     // call's target (and interpolate) towards End time, and the next call's

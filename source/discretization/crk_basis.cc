@@ -104,38 +104,58 @@ namespace ember
                                                      scene.get_double("Discretization/CRK/Jitter"),
                                                      scene.get_integer("Discretization/CRK/Jitter seed"),
                                                      normalized_support);
-    const auto &serial = domain.serial_triangulation();
+    count_coincident_pairs();
+    build_distances();
+    find_candidates(support == rk::ReproducingKernel<dim>::Support::tensor_product);
+    output_dofs.distribute_dofs(q1);
+    if (vci)
+      compute_vci_corrections();
+  }
 
+  template <int dim>
+  void
+  CRKBasis<dim>::count_coincident_pairs()
+  {
     // Particles on the two faces of a crack share a site. Euclidean windows
     // cannot tell them apart: their shape functions are identical and the
     // matrix singular (CG still finds u^h; a direct solver does not).
-    {
-      std::vector<unsigned int> order(cloud->size());
-      std::iota(order.begin(), order.end(), 0);
-      std::sort(order.begin(), order.end(), [&](const unsigned int a, const unsigned int b) {
-        return std::lexicographical_compare(&cloud->position(a)[0], &cloud->position(a)[0] + dim,
-                                            &cloud->position(b)[0], &cloud->position(b)[0] + dim);
-      });
-      for (unsigned int k = 1; k < order.size(); ++k)
-        if (cloud->position(order[k]).distance(cloud->position(order[k - 1])) <
-            1e-10 * cloud->spacing(order[k]))
-          ++n_coincident_pairs;
-    }
+    std::vector<unsigned int> order(cloud->size());
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](const unsigned int a, const unsigned int b) {
+      return std::lexicographical_compare(&cloud->position(a)[0], &cloud->position(a)[0] + dim,
+                                          &cloud->position(b)[0], &cloud->position(b)[0] + dim);
+    });
+    for (unsigned int k = 1; k < order.size(); ++k)
+      if (cloud->position(order[k]).distance(cloud->position(order[k - 1])) < 1e-10 * cloud->spacing(order[k]))
+        ++n_coincident_pairs;
+  }
+
+  template <int dim>
+  void
+  CRKBasis<dim>::build_distances()
+  {
+    const auto &serial = domain.serial_triangulation();
     if (distance_type == "graph")
       graph = std::make_unique<rk::GraphDistance<dim>>(serial, *cloud);
-    if (distance_type == "visibility")
+    if (distance_type != "visibility")
+      return;
+    visibility = std::make_unique<rk::Visibility<dim>>(serial);
+    // Each particle looks from just inside its own cells, so that a particle
+    // on a crack face sees only its side.
+    sight_origins.resize(cloud->size());
+    for (unsigned int I = 0; I < cloud->size(); ++I)
       {
-        visibility = std::make_unique<rk::Visibility<dim>>(serial);
-        sight_origins.resize(cloud->size());
-        for (unsigned int I = 0; I < cloud->size(); ++I)
-          {
-            dealii::Point<dim> centre;
-            for (const auto &[v, d] : cloud->path_sources(I))
-              centre += serial.get_vertices()[v] / double(cloud->path_sources(I).size());
-            sight_origins[I] = cloud->position(I) + 1e-6 * (centre - cloud->position(I));
-          }
+        dealii::Point<dim> centre;
+        for (const auto &[v, d] : cloud->path_sources(I))
+          centre += serial.get_vertices()[v] / double(cloud->path_sources(I).size());
+        sight_origins[I] = cloud->position(I) + 1e-6 * (centre - cloud->position(I));
       }
+  }
 
+  template <int dim>
+  void
+  CRKBasis<dim>::find_candidates(const bool tensor_product)
+  {
     const auto &tria = domain.triangulation();
     candidates.resize(tria.n_active_cells());
     serial_vertices.resize(tria.n_active_cells());
@@ -146,20 +166,18 @@ namespace ember
     for (const auto &cell : tria.active_cell_iterators())
       if (cell->is_locally_owned())
         {
-          const unsigned int c = cell->active_cell_index();
-          const auto twin = domain.serial_twin(cell);
+          const unsigned int c    = cell->active_cell_index();
+          const auto         twin = domain.serial_twin(cell);
           for (const unsigned int v : cell->vertex_indices())
             serial_vertices[c].push_back(twin->vertex_index(v));
 
           // Curved cells may bulge past their vertices' box: grow it a little.
-          auto box     = cell->bounding_box();
-          auto corners = box.get_boundary_points();
+          auto corners = cell->bounding_box().get_boundary_points();
           for (unsigned int d = 0; d < dim; ++d)
             {
               corners.first[d] -= 0.1 * cell->diameter();
               corners.second[d] += 0.1 * cell->diameter();
             }
-          box = dealii::BoundingBox<dim>(corners);
           if (graph)
             {
               // Particles whose in-domain distance to a vertex is below a_I.
@@ -168,23 +186,126 @@ namespace ember
                   if (d < cloud->support(I))
                     candidates[c].push_back(I);
               std::sort(candidates[c].begin(), candidates[c].end());
-              candidates[c].erase(std::unique(candidates[c].begin(), candidates[c].end()),
-                                  candidates[c].end());
+              candidates[c].erase(std::unique(candidates[c].begin(), candidates[c].end()), candidates[c].end());
             }
           else
-            candidates[c] =
-              cloud->particles_near(box, support == rk::ReproducingKernel<dim>::Support::tensor_product);
+            candidates[c] = cloud->particles_near(dealii::BoundingBox<dim>(corners), tensor_product);
           if (visibility)
-            blocking_faces[c] =
-              visibility->faces_near(corners.first, corners.second, cloud->max_support());
+            blocking_faces[c] = visibility->faces_near(corners.first, corners.second, cloud->max_support());
           for (const unsigned int I : candidates[c])
             relevant.add_index(I);
         }
     relevant.compress();
+  }
 
-    output_dofs.distribute_dofs(q1);
-    if (vci)
-      compute_vci_corrections();
+  template <int dim>
+  std::vector<double>
+  CRKBasis<dim>::vertex_distances(const cell_iterator &cell) const
+  {
+    // In-domain distances of the cell's vertices to its candidates (graph
+    // distances; a particle the graph does not reach is far away).
+    const unsigned int  c    = cell->active_cell_index();
+    const auto &        cand = candidates[c];
+    const unsigned int  n    = cand.size();
+    std::vector<double> distance(cell->n_vertices() * n);
+    for (unsigned int v = 0; v < cell->n_vertices(); ++v)
+      {
+        const auto &reach = graph->at_vertex(serial_vertices[c][v]);
+        for (unsigned int i = 0; i < n; ++i)
+          {
+            const auto it = std::lower_bound(reach.begin(), reach.end(), std::make_pair(cand[i], 0.0));
+            distance[v * n + i] = (it != reach.end() && it->first == cand[i]) ? it->second : 10 * cloud->support(cand[i]);
+          }
+      }
+    return distance;
+  }
+
+  template <int dim>
+  void
+  CRKBasis<dim>::find_neighbors(const cell_iterator &              cell,
+                                const dealii::FEValuesBase<dim> &  values,
+                                const unsigned int                 q,
+                                const std::vector<double> &        vertex_distance,
+                                std::vector<rk::Neighbor<dim>> &   neighbors) const
+  {
+    const unsigned int        c    = cell->active_cell_index();
+    const auto &              cand = candidates[c];
+    const unsigned int        n    = cand.size();
+    const dealii::Point<dim> &x    = values.quadrature_point(q);
+    neighbors.resize(n);
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        auto &nb   = neighbors[i];
+        nb.offset  = x - cloud->position(cand[i]);
+        nb.support = cloud->support(cand[i]);
+        if (graph)
+          {
+            // The vertices' distances interpolated by the cell's Q1 functions.
+            nb.distance          = 0;
+            nb.distance_gradient = dealii::Tensor<1, dim>();
+            for (unsigned int v = 0; v < cell->n_vertices(); ++v)
+              {
+                nb.distance += values.shape_value(v, q) * vertex_distance[v * n + i];
+                nb.distance_gradient += values.shape_grad(v, q) * vertex_distance[v * n + i];
+              }
+          }
+        else
+          {
+            nb.distance          = nb.offset.norm();
+            nb.distance_gradient = nb.distance > 0 ? nb.offset / nb.distance : dealii::Tensor<1, dim>();
+            if (visibility && visibility->blocked(sight_origins[cand[i]], x, blocking_faces[c]))
+              nb.distance = 2 * nb.support; // the window is cut here
+          }
+      }
+  }
+
+  template <int dim>
+  void
+  CRKBasis<dim>::check_moment_matrix(const double rcond, const dealii::Point<dim> &x) const
+  {
+    if (rcond >= 1e-12)
+      return;
+    std::ostringstream where;
+    where << "CRK: the moment matrix is " << (rcond == 0 ? "singular" : "ill-conditioned") << " (reciprocal condition "
+          << rcond << ") at x = (" << x
+          << "): too few particles cover this point; raise Discretization/CRK/Normalized support size (now "
+          << normalized_support << ")";
+    throw RunError(where.str());
+  }
+
+  template <int dim>
+  void
+  CRKBasis<dim>::add_window_terms(const cell_iterator &                  cell,
+                                  const unsigned int                     q,
+                                  const std::vector<rk::Neighbor<dim>> & neighbors,
+                                  const std::vector<dealii::Tensor<1, dim>> &grad_psi,
+                                  ShapeData<dim> &                       data,
+                                  dealii::Table<2, double> *             windows) const
+  {
+    // The windows at the point, and the VCI-corrected test gradients
+    // grad Psi_I + sum_k eta_Ik q_k phi_I once the corrections are known.
+    const bool  correct = vci && !eta.empty();
+    const auto &cand    = candidates[cell->active_cell_index()];
+    for (unsigned int i = 0; i < cand.size(); ++i)
+      {
+        double                 phi;
+        dealii::Tensor<1, dim> grad_phi;
+        kernel->window(neighbors[i], phi, grad_phi);
+        if (windows != nullptr)
+          (*windows)(i, q) = phi;
+        if (!correct)
+          continue;
+        auto        g = grad_psi[i];
+        const auto &e = eta[cand[i]];
+        const auto  z = neighbors[i].offset / neighbors[i].support;
+        for (unsigned int k = 0; k < n_vci_monomials; ++k)
+          {
+            const double qk = k == 0 ? 1.0 : z[k - 1];
+            for (unsigned int j = 0; j < dim; ++j)
+              g[j] += e[k * dim + j] * qk * phi;
+          }
+        data.corrected_test_gradients(i, q) = g;
+      }
   }
 
   template <int dim>
@@ -194,8 +315,7 @@ namespace ember
                           ShapeData<dim> &                 data,
                           dealii::Table<2, double> *       windows) const
   {
-    const unsigned int c    = cell->active_cell_index();
-    const auto &       cand = candidates[c];
+    const auto &       cand = candidates[cell->active_cell_index()];
     const unsigned int n    = cand.size();
     const unsigned int nq   = values.n_quadrature_points;
     data.resize(n, nq);
@@ -212,28 +332,11 @@ namespace ember
         throw RunError(where.str());
       }
 
-    // In-domain distances of the cell's vertices to its candidates.
-    const unsigned int  n_vertices = cell->n_vertices();
-    std::vector<double> vertex_distance;
-    if (graph)
-      {
-        vertex_distance.resize(n_vertices * n);
-        for (unsigned int v = 0; v < n_vertices; ++v)
-          {
-            const auto &reach = graph->at_vertex(serial_vertices[c][v]);
-            for (unsigned int i = 0; i < n; ++i)
-              {
-                const auto it = std::lower_bound(reach.begin(), reach.end(), std::make_pair(cand[i], 0.0));
-                vertex_distance[v * n + i] =
-                  (it != reach.end() && it->first == cand[i]) ? it->second : 10 * cloud->support(cand[i]);
-              }
-          }
-      }
-
-    std::vector<rk::Neighbor<dim>>      neighbors(n);
+    const std::vector<double>           vertex_distance = graph ? vertex_distances(cell) : std::vector<double>();
+    std::vector<rk::Neighbor<dim>>      neighbors;
     std::vector<double>                 psi;
     std::vector<dealii::Tensor<1, dim>> grad_psi;
-    const bool correct = vci && !eta.empty();
+    const bool                          correct = vci && !eta.empty();
     if (correct)
       data.corrected_test_gradients.reinit(n, nq);
     if (windows != nullptr)
@@ -244,67 +347,15 @@ namespace ember
         data.points[q]             = x;
         data.mesh_JxW[q]           = values.JxW(q);
         data.JxW[q]                = values.JxW(q) * domain.measure_weight(x);
-        for (unsigned int i = 0; i < n; ++i)
-          {
-            auto &nb   = neighbors[i];
-            nb.offset  = x - cloud->position(cand[i]);
-            nb.support = cloud->support(cand[i]);
-            if (graph)
-              {
-                nb.distance          = 0;
-                nb.distance_gradient = dealii::Tensor<1, dim>();
-                for (unsigned int v = 0; v < n_vertices; ++v)
-                  {
-                    nb.distance += values.shape_value(v, q) * vertex_distance[v * n + i];
-                    nb.distance_gradient += values.shape_grad(v, q) * vertex_distance[v * n + i];
-                  }
-              }
-            else
-              {
-                nb.distance          = nb.offset.norm();
-                nb.distance_gradient = nb.distance > 0 ? nb.offset / nb.distance : dealii::Tensor<1, dim>();
-                if (visibility &&
-                    visibility->blocked(sight_origins[cand[i]], x, blocking_faces[c]))
-                  nb.distance = 2 * nb.support; // the window is cut here
-              }
-          }
-        const double rcond = kernel->evaluate(neighbors, psi, grad_psi);
-        if (rcond < 1e-12)
-          {
-            std::ostringstream where;
-            where << "CRK: the moment matrix is " << (rcond == 0 ? "singular" : "ill-conditioned")
-                  << " (reciprocal condition " << rcond << ") at x = (" << x
-                  << "): too few particles cover this point; raise Discretization/CRK/Normalized "
-                     "support size (now "
-                  << normalized_support << ")";
-            throw RunError(where.str());
-          }
+        find_neighbors(cell, values, q, vertex_distance, neighbors);
+        check_moment_matrix(kernel->evaluate(neighbors, psi, grad_psi), x);
         for (unsigned int i = 0; i < n; ++i)
           {
             data.values(i, q)    = psi[i];
             data.gradients(i, q) = grad_psi[i];
           }
         if (correct || windows != nullptr)
-          for (unsigned int i = 0; i < n; ++i)
-            {
-              double                 phi;
-              dealii::Tensor<1, dim> grad_phi;
-              kernel->window(neighbors[i], phi, grad_phi);
-              if (windows != nullptr)
-                (*windows)(i, q) = phi;
-              if (!correct)
-                continue;
-              auto        g = grad_psi[i];
-              const auto &e = eta[cand[i]];
-              const auto  z = neighbors[i].offset / neighbors[i].support;
-              for (unsigned int k = 0; k < n_vci_monomials; ++k)
-                {
-                  const double qk = k == 0 ? 1.0 : z[k - 1];
-                  for (unsigned int j = 0; j < dim; ++j)
-                    g[j] += e[k * dim + j] * qk * phi;
-                }
-              data.corrected_test_gradients(i, q) = g;
-            }
+          add_window_terms(cell, q, neighbors, grad_psi, data, windows);
       }
   }
 

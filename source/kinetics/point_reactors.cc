@@ -7,6 +7,7 @@
 #include <ember/kinetics/point_reactors.h>
 
 #include <algorithm>
+#include <numeric>
 #include <cmath>
 #include <sstream>
 
@@ -264,23 +265,14 @@ namespace ember
   void
   PointReactors::integrate_arkode(dealii::Vector<double> &state, const double t0, const double t1, const double c)
   {
-    using ARKode            = dealii::SUNDIALS::ARKode<dealii::Vector<double>>;
-    const unsigned int s    = stride();
-    const unsigned int n    = state.size() / s;
-    typename ARKode::AdditionalData data(t0,
-                                         t1,
-                                         (t1 - t0) * 1e-3,
-                                         t1 - t0,
-                                         0.0,
-                                         settings.maximum_order,
-                                         10,
-                                         false,
-                                         true,
-                                         false,
-                                         3,
-                                         settings.absolute_tolerance,
-                                         settings.relative_tolerance);
-    ARKode           ode(data, MPI_COMM_SELF);
+    using ARKode         = dealii::SUNDIALS::ARKode<dealii::Vector<double>>;
+    const unsigned int s = stride();
+    const unsigned int n = state.size() / s;
+    // Implicit only (the reactions are stiff), adaptive order up to the scene's.
+    ARKode           ode(typename ARKode::AdditionalData(t0, t1, (t1 - t0) * 1e-3, t1 - t0, 0.0, settings.maximum_order, 10,
+                                                         false, true, false, 3, settings.absolute_tolerance,
+                                                         settings.relative_tolerance),
+               MPI_COMM_SELF);
     ArkodeStallGuard guard("ARKODE at the material points",
                            "set Chemistry/Ignition temperature, shorten Time/Time step or loosen "
                            "Chemistry/ARKODE tolerances");
@@ -307,14 +299,10 @@ namespace ember
                                     const double,
                                     const dealii::Vector<double> &,
                                     const dealii::Vector<double> &) -> int {
+      // J is block diagonal: one (1+m) x (1+m) block a point.
       for (unsigned int p = 0; p < n; ++p)
         for (unsigned int i = 0; i < s; ++i)
-          {
-            double sum = 0;
-            for (unsigned int j = 0; j < s; ++j)
-              sum += blocks[p * s * s + i * s + j] * v[p * s + j];
-            Jv[p * s + i] = sum;
-          }
+          Jv[p * s + i] = std::inner_product(&blocks[p * s * s + i * s], &blocks[p * s * s + i * s] + s, v.begin() + p * s, 0.0);
       return 0;
     };
     ode.solve_linearized_system = [&](dealii::SUNDIALS::SundialsOperator<dealii::Vector<double>> &,
@@ -324,23 +312,11 @@ namespace ember
                                       double) -> int {
       double gamma = 0;
       ARKStepGetCurrentGamma(ode.get_arkode_memory(), &gamma);
-      std::vector<double> A(s * s), r(s);
-      for (unsigned int p = 0; p < n; ++p)
+      if (!solve_newton_blocks(blocks, gamma, b, x))
         {
-          for (unsigned int i = 0; i < s; ++i)
-            {
-              for (unsigned int j = 0; j < s; ++j)
-                A[i * s + j] = (i == j ? 1.0 : 0.0) - gamma * blocks[p * s * s + i * s + j];
-              r[i] = b[p * s + i];
-            }
-          if (!solve_small_dense(s, A.data(), r.data()))
-            {
-              double t = 0;
-              ARKStepGetCurrentTime(ode.get_arkode_memory(), &t);
-              return guard.check(1, ode.get_arkode_memory(), t);
-            }
-          for (unsigned int i = 0; i < s; ++i)
-            x[p * s + i] = r[i];
+          double t = 0;
+          ARKStepGetCurrentTime(ode.get_arkode_memory(), &t);
+          return guard.check(1, ode.get_arkode_memory(), t);
         }
       ++counters.linear_iterations;
       return 0;
@@ -375,8 +351,38 @@ namespace ember
                 << "; loosen Chemistry/ARKODE tolerances or shorten Time/Time step";
         throw RunError(message.str());
       }
-    void *memory = ode.get_arkode_memory();
-    long  count = 0, nfe = 0, nfi = 0;
+    add_counters(ode.get_arkode_memory());
+  }
+
+  bool
+  PointReactors::solve_newton_blocks(const std::vector<double> &   blocks,
+                                     const double                  gamma,
+                                     const dealii::Vector<double> &b,
+                                     dealii::Vector<double> &      x) const
+  {
+    // (I - gamma J) x = b, point by point: the points are uncoupled.
+    const unsigned int  s = stride();
+    std::vector<double> A(s * s), r(s);
+    for (unsigned int p = 0; p < b.size() / s; ++p)
+      {
+        for (unsigned int i = 0; i < s; ++i)
+          {
+            for (unsigned int j = 0; j < s; ++j)
+              A[i * s + j] = (i == j ? 1.0 : 0.0) - gamma * blocks[p * s * s + i * s + j];
+            r[i] = b[p * s + i];
+          }
+        if (!solve_small_dense(s, A.data(), r.data()))
+          return false;
+        for (unsigned int i = 0; i < s; ++i)
+          x[p * s + i] = r[i];
+      }
+    return true;
+  }
+
+  void
+  PointReactors::add_counters(void *memory)
+  {
+    long count = 0, nfe = 0, nfi = 0;
     ARKStepGetNumSteps(memory, &count);
     counters.steps += count;
     ARKStepGetNumRhsEvals(memory, &nfe, &nfi);

@@ -30,6 +30,108 @@ namespace ember
       {}
     };
 
+    namespace
+    {
+      /** Sites, volumes (lumped mass), spacings, path sources and boundary flags in the serial DoF numbering. */
+      template <int dim>
+      struct SerialSites
+      {
+        std::vector<dealii::Point<dim>>                           site;
+        std::vector<double>                                       volume, spacing;
+        std::vector<std::vector<std::pair<unsigned int, double>>> source;
+        std::vector<bool>                                         at_boundary;
+      };
+
+      /** The support points of FE_Q(degree) on every cell, with what a particle there needs. */
+      template <int dim>
+      SerialSites<dim>
+      sites_of(const dealii::DoFHandler<dim> &dofs, const dealii::FE_Q<dim> &fe, const unsigned int degree)
+      {
+        const unsigned int n = dofs.n_dofs();
+        SerialSites<dim>   s;
+        s.site.resize(n);
+        s.volume.assign(n, 0.0);
+        s.spacing.assign(n, 0.0);
+        s.source.resize(n);
+        const dealii::QGauss<dim>     quadrature(degree + 1);
+        const dealii::MappingQ<dim>   mapping(1);
+        dealii::FEValues<dim>         fe_values(mapping, fe, quadrature, dealii::update_values | dealii::update_JxW_values);
+        const dealii::Quadrature<dim> support_points(fe.get_unit_support_points());
+        dealii::FEValues<dim>         at_support(mapping, fe, support_points, dealii::update_quadrature_points);
+        std::vector<dealii::types::global_dof_index> indices(fe.n_dofs_per_cell());
+        for (const auto &cell : dofs.active_cell_iterators())
+          {
+            fe_values.reinit(cell);
+            at_support.reinit(cell);
+            cell->get_dof_indices(indices);
+            const double h = cell->diameter() / (std::sqrt(double(dim)) * degree);
+            for (unsigned int i = 0; i < indices.size(); ++i)
+              {
+                const auto I = indices[i];
+                s.site[I]    = at_support.quadrature_point(i);
+                s.spacing[I] = std::max(s.spacing[I], h);
+                for (unsigned int q = 0; q < quadrature.size(); ++q)
+                  s.volume[I] += fe_values.shape_value(i, q) * fe_values.JxW(q);
+                for (const unsigned int v : cell->vertex_indices())
+                  s.source[I].emplace_back(cell->vertex_index(v), cell->vertex(v).distance(s.site[I]));
+              }
+          }
+        for (auto &list : s.source)
+          {
+            std::sort(list.begin(), list.end());
+            list.erase(std::unique(list.begin(), list.end(), [](const auto &a, const auto &b) { return a.first == b.first; }),
+                       list.end());
+          }
+        s.at_boundary.assign(n, false);
+        for (const auto i : dealii::DoFTools::extract_boundary_dofs(dofs))
+          s.at_boundary[i] = true;
+        return s;
+      }
+
+      /** Move interior particles randomly by up to @p jitter of their spacing, the same way on every rank. */
+      template <int dim>
+      void
+      jitter_interior(SerialSites<dim> &s, const double jitter, const unsigned int seed, const dealii::Triangulation<dim> &mesh)
+      {
+        std::mt19937                           random(seed);
+        std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+        for (unsigned int I = 0; I < s.site.size(); ++I)
+          {
+            dealii::Tensor<1, dim> shift;
+            for (unsigned int d = 0; d < dim; ++d)
+              shift[d] = uniform(random);
+            if (!s.at_boundary[I])
+              {
+                s.site[I] += jitter * s.spacing[I] * shift;
+                for (auto &source : s.source[I])
+                  source.second = mesh.get_vertices()[source.first].distance(s.site[I]);
+              }
+          }
+      }
+
+      /** The owner of each particle: the lowest rank owning a cell that contains its site. */
+      template <int dim>
+      std::vector<unsigned int>
+      owners_of(const Domain<dim> &domain, const dealii::DoFHandler<dim> &dofs)
+      {
+        const MPI_Comm     comm    = domain.communicator();
+        const unsigned int rank    = dealii::Utilities::MPI::this_mpi_process(comm);
+        std::vector<unsigned int>                    owner(dofs.n_dofs(), dealii::Utilities::MPI::n_mpi_processes(comm));
+        std::vector<dealii::types::global_dof_index> indices(dofs.get_fe().n_dofs_per_cell());
+        for (const auto &cell : domain.triangulation().active_cell_iterators())
+          if (cell->is_locally_owned())
+            {
+              const auto twin = domain.serial_twin(cell);
+              typename dealii::DoFHandler<dim>::active_cell_iterator(&dofs.get_triangulation(), twin->level(), twin->index(), &dofs)
+                ->get_dof_indices(indices);
+              for (const auto I : indices)
+                owner[I] = rank;
+            }
+        MPI_Allreduce(MPI_IN_PLACE, owner.data(), owner.size(), MPI_UNSIGNED, MPI_MIN, comm);
+        return owner;
+      }
+    } // namespace
+
     template <int dim>
     ParticleCloud<dim>::ParticleCloud(const Domain<dim> &domain,
                                       const unsigned int degree,
@@ -42,84 +144,11 @@ namespace ember
       dealii::DoFHandler<dim>           dofs(mesh);
       dofs.distribute_dofs(fe);
       const unsigned int n = dofs.n_dofs();
-
-      // Sites, volumes (lumped mass), spacings and path sources, in the serial
-      // DoF numbering.
-      std::vector<dealii::Point<dim>> site(n);
-      std::vector<double>             volume(n, 0.0), spacing(n, 0.0);
-      std::vector<std::vector<std::pair<unsigned int, double>>> source(n);
-      const dealii::QGauss<dim>       quadrature(degree + 1);
-      const dealii::MappingQ<dim>     mapping(1);
-      dealii::FEValues<dim>           fe_values(mapping, fe, quadrature, dealii::update_values | dealii::update_JxW_values);
-      const dealii::Quadrature<dim>   support_points(fe.get_unit_support_points());
-      dealii::FEValues<dim>           at_support(mapping, fe, support_points, dealii::update_quadrature_points);
-      std::vector<dealii::types::global_dof_index> indices(fe.n_dofs_per_cell());
-      for (const auto &cell : dofs.active_cell_iterators())
-        {
-          fe_values.reinit(cell);
-          at_support.reinit(cell);
-          cell->get_dof_indices(indices);
-          const double h = cell->diameter() / (std::sqrt(double(dim)) * degree);
-          for (unsigned int i = 0; i < indices.size(); ++i)
-            {
-              const auto I = indices[i];
-              site[I]      = at_support.quadrature_point(i);
-              spacing[I]   = std::max(spacing[I], h);
-              for (unsigned int q = 0; q < quadrature.size(); ++q)
-                volume[I] += fe_values.shape_value(i, q) * fe_values.JxW(q);
-              for (const unsigned int v : cell->vertex_indices())
-                source[I].emplace_back(cell->vertex_index(v), cell->vertex(v).distance(site[I]));
-            }
-        }
-      for (auto &s : source)
-        {
-          std::sort(s.begin(), s.end());
-          s.erase(std::unique(s.begin(), s.end(),
-                              [](const auto &a, const auto &b) { return a.first == b.first; }),
-                  s.end());
-        }
-
-      std::vector<bool> at_boundary(n, false);
-      {
-        const dealii::IndexSet b = dealii::DoFTools::extract_boundary_dofs(dofs);
-        for (const auto i : b)
-          at_boundary[i] = true;
-      }
-
-      // Jitter interior particles, the same way on every rank.
+      SerialSites<dim>   s = sites_of(dofs, fe, degree);
       if (jitter > 0)
-        {
-          std::mt19937                           random(seed);
-          std::uniform_real_distribution<double> uniform(-1.0, 1.0);
-          for (unsigned int I = 0; I < n; ++I)
-            {
-              dealii::Tensor<1, dim> shift;
-              for (unsigned int d = 0; d < dim; ++d)
-                shift[d] = uniform(random);
-              if (!at_boundary[I])
-                {
-                  site[I] += jitter * spacing[I] * shift;
-                  for (auto &s : source[I])
-                    s.second = mesh.get_vertices()[s.first].distance(site[I]);
-                }
-            }
-        }
-
-      // Ownership: the lowest rank owning a cell that contains the site.
-      const MPI_Comm     comm    = domain.communicator();
-      const unsigned int n_ranks = dealii::Utilities::MPI::n_mpi_processes(comm);
-      const unsigned int rank    = dealii::Utilities::MPI::this_mpi_process(comm);
-      std::vector<unsigned int> owner(n, n_ranks);
-      for (const auto &cell : domain.triangulation().active_cell_iterators())
-        if (cell->is_locally_owned())
-          {
-            const auto twin = domain.serial_twin(cell);
-            typename dealii::DoFHandler<dim>::active_cell_iterator(&mesh, twin->level(), twin->index(), &dofs)
-              ->get_dof_indices(indices);
-            for (const auto I : indices)
-              owner[I] = rank;
-          }
-      MPI_Allreduce(MPI_IN_PLACE, owner.data(), n, MPI_UNSIGNED, MPI_MIN, comm);
+        jitter_interior(s, jitter, seed, mesh);
+      const std::vector<unsigned int> owner = owners_of(domain, dofs);
+      const unsigned int              rank  = dealii::Utilities::MPI::this_mpi_process(domain.communicator());
 
       // Number by (owner, serial index): each rank owns a contiguous range.
       std::vector<unsigned int> order(n);
@@ -141,12 +170,12 @@ namespace ember
       for (unsigned int I = 0; I < n; ++I)
         {
           const unsigned int k = new_index[I];
-          positions[k]         = site[I];
-          volumes[k]           = volume[I];
-          spacings[k]          = spacing[I];
-          supports[k]          = normalized_support * spacing[I];
-          boundary[k]          = at_boundary[I];
-          sources[k]           = std::move(source[I]);
+          positions[k]         = s.site[I];
+          volumes[k]           = s.volume[I];
+          spacings[k]          = s.spacing[I];
+          supports[k]          = normalized_support * s.spacing[I];
+          boundary[k]          = s.at_boundary[I];
+          sources[k]           = std::move(s.source[I]);
           largest_support      = std::max(largest_support, supports[k]);
           if (owner[I] == rank)
             {

@@ -1,7 +1,9 @@
 #include <ember/rk/reproducing_kernel.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace ember
@@ -105,6 +107,68 @@ namespace ember
         }
     }
 
+    namespace
+    {
+      /**
+       * The Cholesky factor L L^T of the moment matrix (m x m, its lower
+       * triangle given), with solves; the ratio of the smallest to the
+       * largest pivot tells how well conditioned it is.
+       */
+      struct MomentFactor
+      {
+        double       L[max_monomials][max_monomials];
+        unsigned int m;
+
+        /** Factor @p M in place of L; returns smallest / largest pivot, 0 if not positive definite. */
+        double
+        factor(const double (&M)[max_monomials][max_monomials], const unsigned int size)
+        {
+          m = size;
+          for (unsigned int i = 0; i < m; ++i)
+            for (unsigned int j = 0; j <= i; ++j)
+              L[i][j] = M[i][j];
+          double largest_pivot = 0, smallest_pivot = std::numeric_limits<double>::max();
+          for (unsigned int j = 0; j < m; ++j)
+            {
+              double d = L[j][j];
+              for (unsigned int k = 0; k < j; ++k)
+                d -= L[j][k] * L[j][k];
+              largest_pivot  = std::max(largest_pivot, std::abs(L[j][j]));
+              smallest_pivot = std::min(smallest_pivot, d);
+              if (!(d > 1e-14 * largest_pivot))
+                return 0;
+              L[j][j] = std::sqrt(d);
+              for (unsigned int i = j + 1; i < m; ++i)
+                {
+                  double v = L[i][j];
+                  for (unsigned int k = 0; k < j; ++k)
+                    v -= L[i][k] * L[j][k];
+                  L[i][j] = v / L[j][j];
+                }
+            }
+          return smallest_pivot / largest_pivot;
+        }
+
+        /** x = M^-1 x. */
+        void
+        solve(double *x) const
+        {
+          for (unsigned int i = 0; i < m; ++i)
+            {
+              for (unsigned int k = 0; k < i; ++k)
+                x[i] -= L[i][k] * x[k];
+              x[i] /= L[i][i];
+            }
+          for (int i = m - 1; i >= 0; --i)
+            {
+              for (unsigned int k = i + 1; k < m; ++k)
+                x[i] -= L[k][i] * x[k];
+              x[i] /= L[i][i];
+            }
+        }
+      };
+    } // namespace
+
     template <int dim>
     double
     ReproducingKernel<dim>::evaluate(const std::vector<Neighbor<dim>> &    neighbors,
@@ -119,16 +183,15 @@ namespace ember
       if (n == 0 || s == 0)
         return 0;
 
-      // Windows and scaled monomials of every neighbour.
-      thread_local std::vector<double>                 phi;
-      thread_local std::vector<dealii::Tensor<1, dim>> grad_phi;
-      thread_local std::vector<std::array<double, max_monomials>> H;
+      // Windows and scaled monomials of every neighbour, and the moment matrix.
+      thread_local std::vector<double>                                             phi;
+      thread_local std::vector<dealii::Tensor<1, dim>>                             grad_phi;
+      thread_local std::vector<std::array<double, max_monomials>>                 H;
       thread_local std::vector<std::array<dealii::Tensor<1, dim>, max_monomials>> dH;
       phi.resize(n);
       grad_phi.resize(n);
       H.resize(n);
       dH.resize(n);
-
       double M[max_monomials][max_monomials] = {};
       for (unsigned int J = 0; J < n; ++J)
         {
@@ -142,49 +205,17 @@ namespace ember
             for (unsigned int b = 0; b <= a; ++b)
               M[a][b] += H[J][a] * H[J][b] * phi[J];
         }
+      MomentFactor factor;
+      const double rcond = factor.factor(M, m);
+      if (rcond == 0)
+        return 0;
 
-      // Cholesky M = L L^T, in place in the lower triangle.
-      double largest_pivot = 0, smallest_pivot = std::numeric_limits<double>::max();
-      for (unsigned int j = 0; j < m; ++j)
-        {
-          double d = M[j][j];
-          for (unsigned int k = 0; k < j; ++k)
-            d -= M[j][k] * M[j][k];
-          largest_pivot  = std::max(largest_pivot, std::abs(M[j][j]));
-          smallest_pivot = std::min(smallest_pivot, d);
-          if (!(d > 1e-14 * largest_pivot))
-            return 0;
-          M[j][j] = std::sqrt(d);
-          for (unsigned int i = j + 1; i < m; ++i)
-            {
-              double v = M[i][j];
-              for (unsigned int k = 0; k < j; ++k)
-                v -= M[i][k] * M[j][k];
-              M[i][j] = v / M[j][j];
-            }
-        }
-      auto solve = [&](double *x) {
-        for (unsigned int i = 0; i < m; ++i)
-          {
-            for (unsigned int k = 0; k < i; ++k)
-              x[i] -= M[i][k] * x[k];
-            x[i] /= M[i][i];
-          }
-        for (int i = m - 1; i >= 0; --i)
-          {
-            for (unsigned int k = i + 1; k < m; ++k)
-              x[i] -= M[k][i] * x[k];
-            x[i] /= M[i][i];
-          }
-      };
-
-      // b = M^-1 H(0), H(0) = e_0.
+      // b = M^-1 H(0), H(0) = e_0; then d_k b = -M^-1 (d_k M) b, with (d_k M) b
+      // accumulated without forming d_k M.
       double b[max_monomials] = {};
       b[0]                    = 1;
-      solve(b);
-
-      // (d_k M) b accumulated without forming d_k M, then d_k b = -M^-1 (d_k M) b.
-      double dMb[dim][max_monomials] = {};
+      factor.solve(b);
+      double db[dim][max_monomials] = {};
       for (unsigned int J = 0; J < n; ++J)
         {
           if (phi[J] == 0 && grad_phi[J].norm_square() == 0)
@@ -198,17 +229,17 @@ namespace ember
               for (unsigned int a = 0; a < m; ++a)
                 dHb += dH[J][a][k] * b[a];
               for (unsigned int a = 0; a < m; ++a)
-                dMb[k][a] += (dH[J][a][k] * Hb + H[J][a] * dHb) * phi[J] + H[J][a] * Hb * grad_phi[J][k];
+                db[k][a] += (dH[J][a][k] * Hb + H[J][a] * dHb) * phi[J] + H[J][a] * Hb * grad_phi[J][k];
             }
         }
-      double db[dim][max_monomials];
       for (unsigned int k = 0; k < dim; ++k)
         {
           for (unsigned int a = 0; a < m; ++a)
-            db[k][a] = -dMb[k][a];
-          solve(db[k]);
+            db[k][a] = -db[k][a];
+          factor.solve(db[k]);
         }
 
+      // Psi_J = H_J . b phi_J and its exact gradient.
       values.resize(n);
       gradients.resize(n);
       for (unsigned int J = 0; J < n; ++J)
@@ -228,7 +259,7 @@ namespace ember
               gradients[J][k] = (dbH + bdH) * phi[J] + Hb * grad_phi[J][k];
             }
         }
-      return smallest_pivot / largest_pivot;
+      return rcond;
     }
 
     template class ReproducingKernel<1>;

@@ -161,5 +161,11 @@ namespace ember
     linearize(const VectorType &y);
     int
     solve_newton(VectorType &x, const VectorType &b, double gamma);
+    /** J v of the linearized system at the last linearize(). */
+    void
+    jacobian_times(const VectorType &v, VectorType &Jv);
+    /** x = M^-1 b (identity on the mass fractions); nonzero if the solve fails. */
+    int
+    solve_mass_system(VectorType &x, const VectorType &b);
   };
 } // namespace ember

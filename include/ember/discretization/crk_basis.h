@@ -145,7 +145,38 @@ namespace ember
              ShapeData<dim> &                 data,
              dealii::Table<2, double> *       windows = nullptr) const;
 
+    /** Graph distances of the cell's vertices to its candidates, vertex after vertex. */
+    std::vector<double>
+    vertex_distances(const cell_iterator &cell) const;
+    /** The cell's candidates as seen from its point @p q: offsets, supports, distances. */
+    void
+    find_neighbors(const cell_iterator &            cell,
+                   const dealii::FEValuesBase<dim> &values,
+                   unsigned int                     q,
+                   const std::vector<double> &      vertex_distance,
+                   std::vector<rk::Neighbor<dim>> & neighbors) const;
+    /** RunError when the moment matrix at @p x is singular or ill-conditioned. */
+    void
+    check_moment_matrix(double rcond, const dealii::Point<dim> &x) const;
+    /** The windows at point @p q (into @p windows if given) and the VCI-corrected test gradients. */
+    void
+    add_window_terms(const cell_iterator &                      cell,
+                     unsigned int                               q,
+                     const std::vector<rk::Neighbor<dim>> &     neighbors,
+                     const std::vector<dealii::Tensor<1, dim>> &grad_psi,
+                     ShapeData<dim> &                           data,
+                     dealii::Table<2, double> *                 windows) const;
+
     void
     compute_vci_corrections();
+    /** Count particles at the same place (the faces of a crack), for the warning of Euclidean windows. */
+    void
+    count_coincident_pairs();
+    /** In-domain distances: graph distances or visibility, as the scene asks. */
+    void
+    build_distances();
+    /** For every owned cell, the particles whose supports may reach it; the relevant unknowns. */
+    void
+    find_candidates(bool tensor_product);
   };
 } // namespace ember

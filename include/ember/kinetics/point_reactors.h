@@ -9,6 +9,7 @@
 #include <limits>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace ember
 {
@@ -169,6 +170,13 @@ namespace ember
      */
     void
     point_jacobian(const double *y, double c, double *J) const;
+    /** Solve the block-diagonal Newton system (I - gamma J) x = b; false if a block is singular. */
+    bool
+    solve_newton_blocks(const std::vector<double> &blocks, double gamma, const dealii::Vector<double> &b,
+                        dealii::Vector<double> &x) const;
+    /** Add the counters of the ARKODE integrator at @p memory. */
+    void
+    add_counters(void *memory);
     /** One point's right-hand side; false if it is not finite. */
     bool
     point_rhs(const double *y, double c, double *f) const;
