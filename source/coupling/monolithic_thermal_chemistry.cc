@@ -119,7 +119,7 @@ namespace ember
     for (const auto &cell : context.domain.triangulation().active_cell_iterators())
       if (cell->is_locally_owned())
         {
-          const ShapeData<dim> &data = context.discretization.shapes().cell(cell, scratch);
+          const ShapeData<dim> &data = context.discretization.shapes().cell_values(cell, scratch);
           CellShape             c;
           c.dof_indices = data.dof_indices;
           c.values      = data.values;

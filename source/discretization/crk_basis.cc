@@ -86,6 +86,9 @@ namespace ember
     , other_values(mapping, q1)
     , output_dofs(domain.triangulation())
   {
+    // Curved cells take their support points from the manifolds: once per cell.
+    mapping.initialize(dealii::MappingQ<dim>(scene.get_integer("Discretization/CRK/Basis degree")),
+                       domain.triangulation());
     const unsigned int order   = scene.get_integer("Discretization/CRK/Basis degree");
     const auto         support = scene.get("Discretization/CRK/Support shape") == "spherical" ?
                                    rk::ReproducingKernel<dim>::Support::spherical :

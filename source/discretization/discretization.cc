@@ -59,7 +59,7 @@ namespace ember
     for (const auto &cell : domain.triangulation().active_cell_iterators())
       if (cell->is_locally_owned())
         {
-          const ShapeData<dim> &data = shapes().cell(cell, scratch);
+          const ShapeData<dim> &data = shapes().cell_values(cell, scratch);
           for (unsigned int q = 0; q < data.n_points(); ++q)
             sum += v.at(cell, q)[c] * data.JxW[q];
         }

@@ -21,6 +21,10 @@ namespace ember
                 quadrature,
                 dealii::update_values | dealii::update_gradients |
                   dealii::update_quadrature_points | dealii::update_JxW_values)
+    , fe_values_only(mapping,
+                     fe,
+                     quadrature,
+                     dealii::update_values | dealii::update_quadrature_points | dealii::update_JxW_values)
     , fe_face_values(mapping,
                      fe,
                      face_quadrature,
@@ -29,6 +33,9 @@ namespace ember
                        dealii::update_normal_vectors)
     , other_values(mapping, fe)
   {
+    // Curved cells take their support points from the manifolds, which is
+    // most of an FEValues reinit's work: once per cell is enough.
+    mapping.initialize(dealii::MappingQ<dim>(degree), domain.triangulation());
     dofs.distribute_dofs(fe);
     owned = dofs.locally_owned_dofs();
     dealii::DoFTools::extract_locally_relevant_dofs(dofs, relevant);
@@ -83,7 +90,8 @@ namespace ember
   void
   FEBasis<dim>::copy_shape_data(const FEValuesType &values,
                                 const typename dealii::DoFHandler<dim>::active_cell_iterator &cell,
-                                ShapeData<dim> &data) const
+                                ShapeData<dim> &data,
+                                const bool      with_gradients) const
   {
     const unsigned int n_dofs   = fe.n_dofs_per_cell();
     const unsigned int n_points = values.n_quadrature_points;
@@ -95,10 +103,10 @@ namespace ember
         data.mesh_JxW[q] = values.JxW(q);
         data.JxW[q]      = values.JxW(q) * domain.measure_weight(data.points[q]);
         for (unsigned int i = 0; i < n_dofs; ++i)
-          {
-            data.values(i, q)    = values.shape_value(i, q);
+          data.values(i, q) = values.shape_value(i, q);
+        if (with_gradients)
+          for (unsigned int i = 0; i < n_dofs; ++i)
             data.gradients(i, q) = values.shape_grad(i, q);
-          }
       }
     data.length_scale = cell->diameter() / fe.degree;
   }
@@ -110,6 +118,16 @@ namespace ember
     const auto c = dof_cell(cell);
     fe_values.reinit(c);
     copy_shape_data(fe_values, c, data);
+    data.normals.clear();
+  }
+
+  template <int dim>
+  void
+  FEBasis<dim>::reinit_values(const cell_iterator &cell, ShapeData<dim> &data) const
+  {
+    const auto c = dof_cell(cell);
+    fe_values_only.reinit(c);
+    copy_shape_data(fe_values_only, c, data, false);
     data.normals.clear();
   }
 

@@ -61,6 +61,16 @@ namespace ember
 
   template <int dim>
   const ShapeData<dim> &
+  ShapeCache<dim>::cell_values(const cell_iterator &cell, ShapeData<dim> &scratch) const
+  {
+    if (keep)
+      return this->cell(cell, scratch);
+    shape_basis.reinit_values(cell, scratch);
+    return scratch;
+  }
+
+  template <int dim>
+  const ShapeData<dim> &
   ShapeCache<dim>::cell(const cell_iterator &cell) const
   {
     AssertThrow(keep, dealii::ExcMessage("internal error: shape data asked for as kept, but the scene keeps none"));

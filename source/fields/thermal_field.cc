@@ -82,7 +82,7 @@ namespace ember
     for (const auto &cell : domain.triangulation().active_cell_iterators())
       if (cell->is_locally_owned())
         {
-          const ShapeData<dim> &data = space.shapes().cell(cell, scratch);
+          const ShapeData<dim> &data = space.shapes().cell_values(cell, scratch);
           T.reinit(data, ghosted);
           for (unsigned int q = 0; q < data.n_points(); ++q)
             out.at(cell, q)[c] = T.value(q);
@@ -104,7 +104,7 @@ namespace ember
         for (const auto &cell : domain.triangulation().active_cell_iterators())
           if (cell->is_locally_owned())
             {
-              const ShapeData<dim> &data = space.shapes().cell(cell, scratch);
+              const ShapeData<dim> &data = space.shapes().cell_values(cell, scratch);
               const unsigned int    n    = data.n_dofs();
               local.reinit(n, n);
               for (unsigned int q = 0; q < data.n_points(); ++q)
@@ -136,7 +136,7 @@ namespace ember
     for (const auto &cell : domain.triangulation().active_cell_iterators())
       if (cell->is_locally_owned())
         {
-          const ShapeData<dim> &data = space.shapes().cell(cell, scratch);
+          const ShapeData<dim> &data = space.shapes().cell_values(cell, scratch);
           local.reinit(data.n_dofs());
           for (unsigned int q = 0; q < data.n_points(); ++q)
             {
@@ -189,7 +189,7 @@ namespace ember
     for (const auto &cell : domain.triangulation().active_cell_iterators())
       if (cell->is_locally_owned())
         {
-          const ShapeData<dim> &data = space.shapes().cell(cell, scratch);
+          const ShapeData<dim> &data = space.shapes().cell_values(cell, scratch);
           T.reinit(data, ghosted);
           for (unsigned int q = 0; q < data.n_points(); ++q)
             sum += rho_c * T.value(q) * data.JxW[q];

@@ -53,6 +53,16 @@ namespace ember
     /** Shape data of @p cell at the basis' standard cell quadrature. */
     virtual void
     reinit(const cell_iterator &cell, ShapeData<dim> &data) const = 0;
+    /**
+     * Shape data of @p cell at the standard cell quadrature without the
+     * gradients (values, points and weights: field values, integrals, mass
+     * matrices); a basis that gets them cheaper alone overrides this.
+     */
+    virtual void
+    reinit_values(const cell_iterator &cell, ShapeData<dim> &data) const
+    {
+      reinit(cell, data);
+    }
     /** Shape data of @p cell at the points of any @p quadrature (errors, probes). */
     virtual void
     reinit(const cell_iterator &            cell,

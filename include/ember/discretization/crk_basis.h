@@ -5,6 +5,7 @@
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping_q.h>
+#include <deal.II/fe/mapping_q_cache.h>
 
 #include <ember/discretization/basis.h>
 #include <ember/discretization/fe_values_cache.h>
@@ -103,7 +104,8 @@ namespace ember
     std::unique_ptr<rk::Visibility<dim>>    visibility;
     std::unique_ptr<rk::ReproducingKernel<dim>> kernel;
 
-    dealii::MappingQ<dim>   mapping;
+    /** The cell geometry (support points) computed once: the mesh does not move. */
+    dealii::MappingQCache<dim> mapping;
     dealii::FE_Q<dim>       q1;
     dealii::QGauss<dim>     quadrature;
     dealii::QGauss<dim - 1> face_quadrature;

@@ -4,6 +4,7 @@
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping_q.h>
+#include <deal.II/fe/mapping_q_cache.h>
 #include <deal.II/base/quadrature_lib.h>
 
 #include <ember/discretization/basis.h>
@@ -40,6 +41,8 @@ namespace ember
     void
     reinit(const cell_iterator &cell, ShapeData<dim> &data) const override;
     void
+    reinit_values(const cell_iterator &cell, ShapeData<dim> &data) const override;
+    void
     reinit(const cell_iterator &            cell,
            const dealii::Quadrature<dim> &quadrature,
            ShapeData<dim> &                data) const override;
@@ -68,13 +71,16 @@ namespace ember
   private:
     const Domain<dim> &        domain;
     dealii::FE_Q<dim>          fe;
-    dealii::MappingQ<dim>      mapping;
+    /** The cell geometry (support points) computed once: the mesh does not move. */
+    dealii::MappingQCache<dim> mapping;
     dealii::DoFHandler<dim>    dofs;
     dealii::QGauss<dim>        quadrature;
     dealii::QGauss<dim - 1>    face_quadrature;
     dealii::IndexSet           owned;
     dealii::IndexSet           relevant;
     mutable dealii::FEValues<dim>     fe_values;
+    /** The same without gradients, whose mapping work dominates a values-only evaluation. */
+    mutable dealii::FEValues<dim>     fe_values_only;
     mutable dealii::FEFaceValues<dim> fe_face_values;
     /** FEValues for other quadratures (error norms, probes). */
     mutable FEValuesCache<dim>        other_values;
@@ -86,6 +92,7 @@ namespace ember
     void
     copy_shape_data(const FEValuesType &values,
                     const typename dealii::DoFHandler<dim>::active_cell_iterator &cell,
-                    ShapeData<dim> &data) const;
+                    ShapeData<dim> &data,
+                    bool            with_gradients = true) const;
   };
 } // namespace ember

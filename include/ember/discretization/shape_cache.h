@@ -36,6 +36,13 @@ namespace ember
     const ShapeData<dim> &
     cell(const cell_iterator &cell, ShapeData<dim> &scratch) const;
 
+    /**
+     * Values, points and weights of @p cell (the gradients may be missing):
+     * the kept copy, or @p scratch filled by the basis' values-only reinit.
+     */
+    const ShapeData<dim> &
+    cell_values(const cell_iterator &cell, ShapeData<dim> &scratch) const;
+
     /** Shape data of @p cell, which must be kept (keep_shapes() was called). */
     const ShapeData<dim> &
     cell(const cell_iterator &cell) const;

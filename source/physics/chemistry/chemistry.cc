@@ -196,7 +196,7 @@ namespace ember
     for (const auto &cell : tria.active_cell_iterators())
       if (cell->is_locally_owned())
         {
-          const ShapeData<dim> &data = context.discretization.shapes().cell(cell, scratch);
+          const ShapeData<dim> &data = context.discretization.shapes().cell_values(cell, scratch);
           for (unsigned int q = 0; q < data.n_points(); ++q)
             {
               positions.push_back(data.points[q]);

@@ -176,7 +176,7 @@ namespace ember
     ShapeData<dim> scratch;
     for (const auto &cell : context.domain.triangulation().active_cell_iterators())
       if (cell->is_locally_owned())
-        field_constraints.add_entries_local_to_global(context.discretization.shapes().cell(cell, scratch).dof_indices,
+        field_constraints.add_entries_local_to_global(context.discretization.shapes().cell_values(cell, scratch).dof_indices,
                                                       sparsity_pattern,
                                                       false);
     dealii::SparsityTools::distribute_sparsity_pattern(sparsity_pattern,
@@ -602,7 +602,7 @@ namespace ember
     for (const auto &cell : context.domain.triangulation().active_cell_iterators())
       if (cell->is_locally_owned())
         {
-          const ShapeData<dim> &data = context.discretization.shapes().cell(cell, scratch);
+          const ShapeData<dim> &data = context.discretization.shapes().cell_values(cell, scratch);
           const unsigned int    n    = data.n_dofs();
           local.reinit(n, n);
           for (unsigned int q = 0; q < data.n_points(); ++q)
@@ -655,7 +655,7 @@ namespace ember
     for (const auto &cell : context.domain.triangulation().active_cell_iterators())
       if (cell->is_locally_owned())
         {
-          const ShapeData<dim> &data = context.discretization.shapes().cell(cell, scratch);
+          const ShapeData<dim> &data = context.discretization.shapes().cell_values(cell, scratch);
           T.reinit(data, temperature->coefficients());
           for (unsigned int q = 0; q < data.n_points(); ++q)
             {
