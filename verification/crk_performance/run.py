@@ -46,8 +46,10 @@ for refinement in (6, 7):
         with open(os.path.join(out, "summary.json")) as f:
             s = json.load(f)
         t = s["timers"]
-        total = t["heat: setup"] + t["heat: assembly"] + t["heat: solve"]
-        row = dict(setup=t["heat: setup"], assembly=t["heat: assembly"], solve=t["heat: solve"], total=total)
+        # The basis (particles, distances, VCI) is built once a scene, in its own timer section.
+        setup = t.get("basis: setup", 0.0) + t["heat: setup"]
+        total = setup + t["heat: assembly"] + t["heat: solve"]
+        row = dict(setup=setup, assembly=t["heat: assembly"], solve=t["heat: solve"], total=total)
         if fe is None:
             fe = row
         lines.append(f"| {s['n_unknowns']} | {label} | {row['setup']:.3f} | {row['assembly']:.3f} | {row['solve']:.3f} | "

@@ -43,7 +43,7 @@ def run(refinement, ranks):
     t = best["timers"]
     return {
         "refinement": refinement, "ranks": ranks, "unknowns": best["n_unknowns"],
-        "mesh": t.get("mesh", 0), "setup": t["heat: setup"], "assembly": t["heat: assembly"],
+        "mesh": t.get("mesh", 0), "setup": t.get("basis: setup", 0) + t["heat: setup"], "assembly": t["heat: assembly"],
         "solve": t["heat: solve"], "errors": t.get("verification", 0), "wall": best["wall_time"],
         "iterations": best["results"]["heat_linear_iterations"],
         "L2": best["results"]["convergence"]["cycles"][0]["L2"],
