@@ -5,6 +5,7 @@
 #include <deal.II/base/tensor.h>
 #include <deal.II/base/types.h>
 
+#include <algorithm>
 #include <vector>
 
 namespace ember
@@ -82,4 +83,20 @@ namespace ember
       corrected_test_gradients.reinit(0, 0);
     }
   };
+
+  /**
+   * Where each unknown of a boundary face's @p face data sits among its
+   * cell's @p cell data (the face lists the cell's unknowns, FE, or a subset
+   * of them, CRK): face terms add into the cell's local system with it.
+   */
+  template <int dim>
+  std::vector<unsigned int>
+  face_to_cell_indices(const ShapeData<dim> &face, const ShapeData<dim> &cell)
+  {
+    std::vector<unsigned int> local(face.n_dofs());
+    for (unsigned int a = 0; a < face.n_dofs(); ++a)
+      local[a] = static_cast<unsigned int>(
+        std::find(cell.dof_indices.begin(), cell.dof_indices.end(), face.dof_indices[a]) - cell.dof_indices.begin());
+    return local;
+  }
 } // namespace ember

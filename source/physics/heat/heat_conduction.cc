@@ -145,7 +145,8 @@ namespace ember
   HeatConduction<dim>::describe_step() const
   {
     if (!is_transient())
-      return "steady conduction, one linear solve (Newton's method with a temperature-dependent source)";
+      return context.fields.has(fields::heat_source) ? "steady conduction with a temperature-dependent source, Newton's method" :
+                                                       "steady conduction, one linear solve";
     return std::string(time_integration == "crank nicolson" ? "Crank-Nicolson" : "backward Euler") +
            " conduction, one linear solve";
   }
@@ -490,12 +491,7 @@ namespace ember
 
         FaceState face;
         face.data = &context.discretization.shapes().face(cell, f, scratch);
-        // The face data lists the same unknowns as the cell (FE) or a
-        // subset; map them onto the cell's local numbering.
-        for (const auto index : face.data->dof_indices)
-          face.local.push_back(static_cast<unsigned int>(
-            std::find(cell_data.dof_indices.begin(), cell_data.dof_indices.end(), index) -
-            cell_data.dof_indices.begin()));
+        face.local = face_to_cell_indices(*face.data, cell_data);
         face.T.assign(face.data->n_points(), 0.0);
         face.grad_T.assign(face.data->n_points(), dealii::Tensor<1, dim>());
         if (!w.steady)

@@ -268,11 +268,8 @@ namespace ember
         const bool penalized = !strong_boundaries && (velocity_ids.count(id) + symmetry_ids.count(id) > 0);
         if (!tracted && !contact && !penalized)
           continue;
-        const ShapeData<dim> &    face_data = face_shape(cell, face);
-        std::vector<unsigned int> local(face_data.n_dofs());
-        for (unsigned int a = 0; a < face_data.n_dofs(); ++a)
-          local[a] = std::find(data.dof_indices.begin(), data.dof_indices.end(), face_data.dof_indices[a]) -
-                     data.dof_indices.begin();
+        const ShapeData<dim> &          face_data = face_shape(cell, face);
+        const std::vector<unsigned int> local     = face_to_cell_indices(face_data, data);
 
         // The first Piola traction P N of a penalized boundary comes from the
         // cell's mean effective stress: exact for homogeneous states, which
