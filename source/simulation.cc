@@ -104,14 +104,18 @@ namespace ember
   void
   Simulation<dim>::connect()
   {
-    for (auto &p : physics)
-      p->publish();
-    for (auto &p : physics)
-      p->connect();
+    // Everything is published before anything is looked up, so every reader
+    // is recorded before the time scheme orders the starts by them.
     std::vector<Physics<dim> *> all;
     for (auto &p : physics)
       all.push_back(p.get());
     couplings = CouplingRegistry::instance().create_all(*coupling_context, all);
+    for (auto &p : physics)
+      p->publish();
+    for (auto &c : couplings)
+      c->publish();
+    for (auto &p : physics)
+      p->connect();
     for (auto &c : couplings)
       c->connect();
     energy_balance = std::make_unique<EnergyBalance<dim>>(*coupling_context);
@@ -189,7 +193,7 @@ namespace ember
   {
     const double start_time = time;
     const double end        = scene.get_double("Time/End time");
-    const double interval   = scene.get_integer("Output/Interval");
+    const unsigned int interval = scene.get_integer("Output/Interval");
     scheme->initialize(start_time);
     energy_balance->initialize();
     write_output(0);
@@ -205,7 +209,7 @@ namespace ember
         ++steps;
         progress.update(steps, time, dt);
         record(steps);
-        if (interval > 0 && steps % static_cast<unsigned int>(interval) == 0)
+        if (interval > 0 && steps % interval == 0)
           write_output(n_outputs++);
         if (scheme->wants_to_stop())
           {
@@ -214,7 +218,7 @@ namespace ember
             break;
           }
       }
-    if (interval == 0 || steps % static_cast<unsigned int>(interval) != 0)
+    if (interval == 0 || steps % interval != 0)
       write_output(n_outputs++);
   }
 
@@ -253,10 +257,9 @@ namespace ember
   }
 
   template <int dim>
-  JsonValue
-  Simulation<dim>::results() const
+  void
+  Simulation<dim>::write_results(JsonValue &results) const
   {
-    JsonValue results       = JsonValue::object();
     results["end_time"]     = time;
     results["time_steps"]   = steps;
     for (const auto &p : physics)
@@ -268,7 +271,6 @@ namespace ember
     for (const auto &c : couplings)
       c->write_results(results);
     energy_balance->write_results(results);
-    return results;
   }
 
   template <int dim>
@@ -340,7 +342,7 @@ namespace ember
         simulation.setup();
         report.summary()["data_flow"] = simulation.data_flow();
         simulation.run();
-        results = simulation.results();
+        simulation.write_results(results);
       }
     catch (const std::exception &e)
       {

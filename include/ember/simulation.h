@@ -126,9 +126,13 @@ namespace ember
     void
     run();
 
-    /** end_time, time_steps, and every physics' and coupling's results and monitored values. */
-    JsonValue
-    results() const;
+    /**
+     * end_time, time_steps, and every physics' and coupling's results and
+     * monitored values, into @p results (a check that fails throws, and what
+     * was written before it stays for summary.json).
+     */
+    void
+    write_results(JsonValue &results) const;
     /** The couplings, the fields with their providers and readers, and the time scheme, for summary.json. */
     JsonValue
     data_flow() const;

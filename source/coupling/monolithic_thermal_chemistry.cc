@@ -76,6 +76,7 @@ namespace ember
   MonolithicThermalChemistry<dim>::MonolithicThermalChemistry(const SimulationContext<dim> &context)
     : context(context)
     , settings(PointReactors::settings_of_scene(context.scene))
+    , rho(context.material.density("the monolithic thermal-chemical system (rho q)"))
   {
     // The system stops itself at ignition: no ceiling, no quench.
     stop_temperature = context.scene.get_nonnegative_double("Chemistry/Ignition temperature");
@@ -106,16 +107,30 @@ namespace ember
   void
   MonolithicThermalChemistry<dim>::connect()
   {
-    const MPI_Comm comm = context.domain.communicator();
-    temperature         = &context.fields.template get<ThermalField<dim>>(fields::temperature, name());
-    heat_operator       = &context.fields.template get<ThermalOperator<dim>>(fields::heat_operator, name());
-    model               = &context.fields.template get<const ReactionModel>(fields::reaction_model, name());
-    state               = &context.fields.template get<ReactorStates>(fields::reactor_states, name());
-    ignition            = &context.fields.template get<IgnitionRecord>(fields::ignition, name());
-    m                   = model->n_species();
+    temperature   = &context.fields.template get<ThermalField<dim>>(fields::temperature, name());
+    heat_operator = &context.fields.template get<ThermalOperator<dim>>(fields::heat_operator, name());
+    model         = &context.fields.template get<const ReactionModel>(fields::reaction_model, name());
+    state         = &context.fields.template get<ReactorStates>(fields::reactor_states, name());
+    ignition      = &context.fields.template get<IgnitionRecord>(fields::ignition, name());
+    m             = model->n_species();
+    copy_cell_shapes();
+    partition_unknowns();
+    find_fixed_rows();
+    allocate_system();
+    // What enters the field inside the system, the energy account can only
+    // book for a one-step model (its heat from the burnt mass).
+    if (!(model->depletes() && m == 1))
+      temperature->note_unbooked("the monolithic system's reaction heat is booked for one-step depleting models only");
+    if (heat_operator->has_sources())
+      temperature->note_unbooked("the monolithic system integrates heat's source and flux boundaries itself");
+  }
 
-    const Basis<dim> &basis = context.discretization.basis();
-    ShapeData<dim>    scratch;
+  template <int dim>
+  void
+  MonolithicThermalChemistry<dim>::copy_cell_shapes()
+  {
+    // The shape values at every owned cell, once: every right-hand side needs them.
+    ShapeData<dim> scratch;
     for (const auto &cell : context.domain.triangulation().active_cell_iterators())
       if (cell->is_locally_owned())
         {
@@ -127,47 +142,65 @@ namespace ember
           c.first_point = state->point_index(cell, 0);
           cells.push_back(std::move(c));
         }
+  }
 
-    // Block 1: the mass fractions, numbered rank after rank.
+  template <int dim>
+  void
+  MonolithicThermalChemistry<dim>::partition_unknowns()
+  {
+    // Block 0: the temperature coefficients; block 1: the mass fractions,
+    // numbered rank after rank.
+    const MPI_Comm      comm    = context.domain.communicator();
     const unsigned long n_local = static_cast<unsigned long>(state->n_points()) * m;
     unsigned long       offset  = 0;
     MPI_Exscan(&n_local, &offset, 1, MPI_UNSIGNED_LONG, MPI_SUM, comm);
     if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
       offset = 0; // MPI_Exscan leaves rank 0's result undefined
-    const unsigned long total = dealii::Utilities::MPI::sum(n_local, comm);
-    dealii::IndexSet    species(total);
+    dealii::IndexSet species(dealii::Utilities::MPI::sum(n_local, comm));
     species.add_range(offset, offset + n_local);
-    partitioning = {basis.locally_owned_dofs(), species};
+    partitioning = {context.discretization.basis().locally_owned_dofs(), species};
+  }
 
-    const auto &owned = basis.locally_owned_dofs();
+  template <int dim>
+  void
+  MonolithicThermalChemistry<dim>::find_fixed_rows()
+  {
     // Fixed temperatures become rows d (g - T) of the ODE; a constraint that
     // ties a value to others (a hanging node) would need an algebraic row.
-    for (const auto i : owned)
+    bool tied = false;
+    for (const auto i : context.discretization.basis().locally_owned_dofs())
       if (heat_operator->constraints().is_constrained(i))
         {
           const auto *entries = heat_operator->constraints().get_constraint_entries(i);
           if (entries != nullptr && !entries->empty())
-            throw RunError("heat and chemistry: the monolithic coupling supports fixed temperatures only, not "
-                           "constraints between unknowns (hanging nodes); use Coupling/Heat and chemistry/Scheme "
-                           "= strang");
+            tied = true;
           fixed_rows.push_back(i);
         }
+    // Every rank refuses together, before the next collective call.
+    if (dealii::Utilities::MPI::max(static_cast<int>(tied), context.domain.communicator()) > 0)
+      throw RunError("heat and chemistry: the monolithic coupling supports fixed temperatures only, not "
+                     "constraints between unknowns (hanging nodes); use Coupling/Heat and chemistry/Scheme = strang");
+  }
+
+  template <int dim>
+  void
+  MonolithicThermalChemistry<dim>::allocate_system()
+  {
+    const MPI_Comm comm  = context.domain.communicator();
+    const auto &   owned = context.discretization.basis().locally_owned_dofs();
     mass.reinit(owned, owned, heat_operator->sparsity(), comm);
     stiffness.reinit(owned, owned, heat_operator->sparsity(), comm);
     newton_matrix.reinit(owned, owned, heat_operator->sparsity(), comm);
     load.reinit(owned, comm);
-    ghosted.reinit(owned, basis.locally_relevant_dofs(), comm);
+    ghosted.reinit(owned, context.discretization.basis().locally_relevant_dofs(), comm);
     time_dependent_data = heat_operator->data_depend_on_time();
     newton_solver       = std::make_unique<LinearSolver>(context.scene, "Heat", comm);
     mass_solver         = std::make_unique<LinearSolver>(context.scene, "Heat", comm);
-
     const unsigned int n_points = state->n_points();
     q_T.resize(n_points);
     q_Y.resize(n_points * m);
     r_T.resize(n_points * m);
     r_Y.resize(n_points * m * m);
-    if (!(model->depletes() && m == 1))
-      temperature->note_unbooked("the monolithic system's reaction heat is booked for one-step depleting models only");
   }
 
   template <int dim>
@@ -231,20 +264,21 @@ namespace ember
   int
   MonolithicThermalChemistry<dim>::rhs(const VectorType &y, VectorType &f)
   {
-    const double        rho = context.material.density();
     const unsigned int  n   = state->n_points();
     std::vector<double> T, heat_release(n);
     temperature_at_points(y.block(0), T);
+    bool not_finite = false;
     {
       const LocalRead Y(y.block(1));
       LocalWrite      fY(f.block(1));
       std::vector<double> Yp(m), rates(m);
-      for (unsigned int p = 0; p < n; ++p)
+      for (unsigned int p = 0; p < n && !not_finite; ++p)
         {
           // Rates vanish at T <= 0 (an undershoot of the interpolated field);
           // only a non-finite temperature is an error.
-          if (!std::isfinite(T[p]))
-            return 1; // recoverable: ARKODE retries with a smaller step
+          not_finite = !std::isfinite(T[p]);
+          if (not_finite)
+            break;
           for (unsigned int i = 0; i < m; ++i)
             Yp[i] = Y[p * m + i];
           const double Tp     = std::min(T[p], settings.temperature_ceiling);
@@ -253,10 +287,12 @@ namespace ember
           heat_release[p]     = factor * rho * model->rates(Tp, Yp.data(), rates.data());
           for (unsigned int i = 0; i < m; ++i)
             fY[p * m + i] = factor * rates[i];
-          if (!std::isfinite(heat_release[p]))
-            return 1;
+          not_finite = !std::isfinite(heat_release[p]);
         }
     }
+    // Recoverable (ARKODE retries with a smaller step), on every rank together.
+    if (dealii::Utilities::MPI::max(static_cast<int>(not_finite), context.domain.communicator()) > 0)
+      return 1;
     // A stage past the ignition temperature ends the attempt (advance()
     // then narrows down the crossing); every rank evaluates together.
     if (stop_temperature > 0)
@@ -314,15 +350,15 @@ namespace ember
   int
   MonolithicThermalChemistry<dim>::solve_newton(VectorType &x, const VectorType &b, const double gamma)
   {
-    const double       rho = context.material.density();
     const unsigned int n   = state->n_points();
 
     // Per point: B = I - gamma r_Y, and the pieces of the condensed system.
     std::vector<double> B(m * m), coefficient(n), rhs_weight(n), BinvrT(n * m);
     std::vector<double> BinvbY(n * m);
+    bool                singular = false;
     {
       const LocalRead bY(b.block(1));
-      for (unsigned int p = 0; p < n; ++p)
+      for (unsigned int p = 0; p < n && !singular; ++p)
         {
           for (unsigned int i = 0; i < m; ++i)
             for (unsigned int j = 0; j < m; ++j)
@@ -333,11 +369,9 @@ namespace ember
               BinvbY[p * m + i] = bY[p * m + i];
             }
           std::vector<double> factor = B;
-          if (!solve_small_dense(m, factor.data(), &BinvrT[p * m]))
-            return 1;
-          factor = B;
-          if (!solve_small_dense(m, factor.data(), &BinvbY[p * m]))
-            return 1;
+          singular                   = !solve_small_dense(m, factor.data(), &BinvrT[p * m]);
+          factor                     = B;
+          singular                   = !solve_small_dense(m, factor.data(), &BinvbY[p * m]) || singular;
           double qB_rT = 0, qB_bY = 0;
           for (unsigned int i = 0; i < m; ++i)
             {
@@ -348,6 +382,9 @@ namespace ember
           rhs_weight[p]  = gamma * rho * qB_bY;
         }
     }
+    // A singular point block on any rank: every rank lets ARKODE retry.
+    if (dealii::Utilities::MPI::max(static_cast<int>(singular), context.domain.communicator()) > 0)
+      return 1;
 
     const bool rebuild = (assembled_version != jacobian_version || assembled_gamma != gamma);
     if (rebuild)
@@ -406,7 +443,6 @@ namespace ember
   MonolithicThermalChemistry<dim>::jacobian_times(const VectorType &v, VectorType &Jv)
   {
     // J v = (-K v_T + int v rho (q_T v_T + q_Y v_Y), r_T v_T + r_Y v_Y).
-    const double        rho = context.material.density();
     std::vector<double> vT, w(state->n_points());
     temperature_at_points(v.block(0), vT);
     {
@@ -553,7 +589,7 @@ namespace ember
     catch (const std::exception &e)
       {
         std::ostringstream message;
-        message << "chemistry: monolithic ARKODE could not advance from t = " << t0 << " s to " << t1
+        message << "heat and chemistry: monolithic ARKODE could not advance from t = " << t0 << " s to " << t1
                 << " s (peak temperature " << temperature->coefficients().max() << " K at the start of the step): "
                 << deal_ii_message(e) << "; loosen Chemistry/ARKODE tolerances, shorten Time/Time step "
                 << "or use Coupling/Heat and chemistry/Scheme = strang";
@@ -592,7 +628,7 @@ namespace ember
       for (unsigned int q = 0; q < c.JxW.size(); ++q)
         burnt += (before[c.first_point + q] - state->mass_fraction(c.first_point + q, 0)) * c.JxW[q];
     const double heat =
-      context.material.density() * model->complete_heat_release() * dealii::Utilities::MPI::sum(burnt, context.domain.communicator());
+      rho * model->complete_heat_release() * dealii::Utilities::MPI::sum(burnt, context.domain.communicator());
     released += heat;
     temperature->book("reaction heat", heat);
   }

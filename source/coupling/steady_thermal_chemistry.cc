@@ -24,6 +24,8 @@ namespace ember
     : context(context)
     , heat(*physics.at("heat"))
     , search(context.scene.get("Chemistry/Criticality/Search") == "steady")
+    , rho(context.material.density("the Frank-Kamenetskii problem (rho q)"))
+    , k(context.material.conductivity("the Frank-Kamenetskii problem"))
   {
     const Scene &       scene = context.scene;
     const ReactionModel scene_model(scene);
@@ -50,11 +52,17 @@ namespace ember
 
   template <int dim>
   void
+  SteadyThermalChemistry<dim>::publish()
+  {
+    context.fields.template publish<PointHeatSource<dim>>(fields::heat_source, *this, name());
+  }
+
+  template <int dim>
+  void
   SteadyThermalChemistry<dim>::connect()
   {
     model       = &context.fields.template get<const ReactionModel>(fields::reaction_model, name());
     temperature = &context.fields.template get<ThermalField<dim>>(fields::temperature, name());
-    context.fields.template publish<PointHeatSource<dim>>(fields::heat_source, *this, name());
   }
 
   template <int dim>
@@ -79,7 +87,6 @@ namespace ember
                                         std::vector<double> &      q,
                                         std::vector<double> &      dq_dT) const
   {
-    const double rho = context.material.density();
     q.resize(T.size());
     dq_dT.resize(T.size());
     const unsigned int  m = model->n_species();
@@ -98,11 +105,11 @@ namespace ember
   {
     const auto & step  = model->first_step();
     const Scene &scene = context.scene;
-    return frank_kamenetskii::delta(context.material.density(),
+    return frank_kamenetskii::delta(rho,
                                     step.heat_of_reaction,
                                     step.Z,
                                     step.activation_temperature,
-                                    context.material.conductivity(),
+                                    k,
                                     scene.get_double("Chemistry/Criticality/Size"),
                                     scene.get_double("Chemistry/Frank-Kamenetskii reference temperature"));
   }
@@ -223,11 +230,11 @@ namespace ember
     // formula, with the computed and with the reference delta_c.
     const auto &step = model->first_step();
     auto        T_c  = [&](const double d) {
-      return frank_kamenetskii::critical_temperature(context.material.density(),
+      return frank_kamenetskii::critical_temperature(rho,
                                                      step.heat_of_reaction,
                                                      step.Z,
                                                      step.activation_temperature,
-                                                     context.material.conductivity(),
+                                                     k,
                                                      scene.get_double("Chemistry/Criticality/Size"),
                                                      d);
     };

@@ -6,6 +6,7 @@
 #include <ember/base/scene.h>
 #include <ember/discretization/linear_solver.h>
 
+#include <algorithm>
 #include <sstream>
 
 namespace ember
@@ -21,9 +22,10 @@ namespace ember
     prm.declare_entry("Relative tolerance",
                       "1e-10",
                       Patterns::Positive(),
-                      "Iterate until the residual is below this fraction of the initial one, b - A x0 "
-                      "with x0 the current state (so the tolerance is relative to the change a step "
-                      "makes, not to the whole right-hand side).");
+                      "Iterate until the (preconditioned) residual is below this fraction of the "
+                      "smaller of the right-hand side and the initial residual b - A x0, x0 the "
+                      "current state: a small change a step makes is not lost against a large "
+                      "right-hand side.");
     prm.declare_entry("Maximum iterations",
                       "1000",
                       dealii::Patterns::Integer(1),
@@ -74,29 +76,35 @@ namespace ember
         direct.solve(matrix, x, b);
         return 1;
       }
-    // Iterate on the correction to the initial guess, A d = b - A x, to the
-    // tolerance relative to that residual: a tolerance relative to |b| would
-    // let a time step whose change is small against the mass term (a short
-    // step, a weak source) stop before it starts and lose the change.
-    dealii::PETScWrappers::MPI::Vector residual(b);
+    // Iterate on the correction d to the initial guess (the current state),
+    // A d = b - A x, until the residual PETSc measures (the preconditioned
+    // one, |B r|) is Relative tolerance times the smaller of |b| (the
+    // criterion of a solve from zero) and its start |B r0| (the change a step
+    // makes): relative to |b| alone, a step whose change is small against
+    // the mass term (a short step, a weak source) stopped before it started
+    // and lost the change.
+    if (matrix_changed || !amg)
+      {
+        dealii::PETScWrappers::PreconditionBoomerAMG::AdditionalData data;
+        data.symmetric_operator = symmetric;
+        data.strong_threshold   = strong_threshold;
+        amg = std::make_unique<dealii::PETScWrappers::PreconditionBoomerAMG>();
+        amg->initialize(matrix, data);
+      }
+    dealii::PETScWrappers::MPI::Vector residual(b), correction(b);
     matrix.vmult(residual, x);
     residual.sadd(-1.0, 1.0, b);
-    const double residual_norm = residual.l2_norm();
-    if (residual_norm == 0)
+    amg->vmult(correction, residual);
+    const double start = correction.l2_norm();
+    // |B r| has the units of x: below 1e-14 |x| it is the round-off of x
+    // itself, which no iteration improves (a Newton tail must not chase it).
+    const double target = std::max(relative_tolerance * std::min(b_norm, start), 1e-14 * x.l2_norm());
+    if (start <= target)
       return 0;
-    dealii::SolverControl              control(maximum_iterations, relative_tolerance * residual_norm);
-    dealii::PETScWrappers::MPI::Vector correction(b);
+    dealii::SolverControl control(maximum_iterations, target);
     correction = 0;
     try
       {
-        if (matrix_changed || !amg)
-          {
-            dealii::PETScWrappers::PreconditionBoomerAMG::AdditionalData data;
-            data.symmetric_operator = symmetric;
-            data.strong_threshold   = strong_threshold;
-            amg = std::make_unique<dealii::PETScWrappers::PreconditionBoomerAMG>();
-            amg->initialize(matrix, data);
-          }
         if (symmetric)
           {
             dealii::PETScWrappers::SolverCG cg(control, mpi_communicator);

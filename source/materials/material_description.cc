@@ -30,7 +30,7 @@ namespace ember
 
     /**
      * The value of Material/<name>, or of the older entries where the scene
-     * gives them there; every value given must agree.
+     * gives them there (0 where none does); every value given must agree.
      */
     double
     read_property(const Scene &scene, const Property &property)
@@ -48,7 +48,7 @@ namespace ember
                          "disagrees with " + scene.where(given_at) +
                            ": the material is described once (give it as " + canonical + ")");
           }
-      return scene.get_positive_double(given_at.empty() ? canonical : given_at);
+      return given_at.empty() ? 0.0 : scene.get_positive_double(given_at);
     }
   } // namespace
 
@@ -57,16 +57,20 @@ namespace ember
   {
     prm.enter_subsection("Material");
     prm.declare_entry("Density",
-                      "1",
-                      Patterns::Positive(),
+                      "",
+                      Patterns::Optional(Patterns::Positive()),
                       "Mass density rho (kg/m^3) of the body, the same for every physics: heat's "
-                      "rho c, mechanics' reference density rho0.");
+                      "rho c, mechanics' reference density rho0, the reaction heat rho q. No "
+                      "default: a physics that needs it refuses a scene that does not give it.");
     prm.declare_entry("Specific heat",
-                      "1",
-                      Patterns::Positive(),
-                      "Specific heat capacity c (J/(kg K)): heat's rho c, chemistry's adiabatic "
-                      "reactors, mechanics' adiabatic plastic heating when heat is not enabled.");
-    prm.declare_entry("Conductivity", "1", Patterns::Positive(), "Thermal conductivity k (W/(m K)).");
+                      "",
+                      Patterns::Optional(Patterns::Positive()),
+                      "Specific heat capacity c (J/(kg K)): heat's rho c, chemistry's reacting "
+                      "points, mechanics' adiabatic plastic heating when heat is not enabled. No default.");
+    prm.declare_entry("Conductivity",
+                      "",
+                      Patterns::Optional(Patterns::Positive()),
+                      "Thermal conductivity k (W/(m K)) of heat conduction. No default.");
     declare_mechanical_model_parameters(prm);
     prm.leave_subsection();
 
@@ -96,32 +100,41 @@ namespace ember
   }
 
   double
-  MaterialDescription::density() const
+  MaterialDescription::required(const double value, const std::string &name, const std::string &needed_by) const
   {
-    return rho;
+    if (!(value > 0))
+      throw InputError(scene.file() + ": Material/" + name + " is not given, and " + needed_by +
+                       " needs it (the Material section describes the body once, for every physics)");
+    return value;
   }
 
   double
-  MaterialDescription::specific_heat() const
+  MaterialDescription::density(const std::string &needed_by) const
   {
-    return c;
+    return required(rho, "Density", needed_by);
   }
 
   double
-  MaterialDescription::conductivity() const
+  MaterialDescription::specific_heat(const std::string &needed_by) const
   {
-    return k;
+    return required(c, "Specific heat", needed_by);
   }
 
   double
-  MaterialDescription::volumetric_heat_capacity() const
+  MaterialDescription::conductivity(const std::string &needed_by) const
   {
-    return rho * c;
+    return required(k, "Conductivity", needed_by);
+  }
+
+  double
+  MaterialDescription::volumetric_heat_capacity(const std::string &needed_by) const
+  {
+    return density(needed_by) * specific_heat(needed_by);
   }
 
   std::unique_ptr<MaterialModel>
   MaterialDescription::create_mechanical_model() const
   {
-    return create_material(scene, "Material", rho);
+    return create_material(scene, "Material", density("mechanics (the reference density)"));
   }
 } // namespace ember

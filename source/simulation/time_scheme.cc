@@ -34,8 +34,12 @@ namespace ember
         for (Coupling<dim> *c : couplings)
           {
             const auto taken = c->takes_over();
-            if (std::find(taken.begin(), taken.end(), p->name()) != taken.end())
-              owner = c;
+            if (std::find(taken.begin(), taken.end(), p->name()) == taken.end())
+              continue;
+            AssertThrow(owner == nullptr,
+                        dealii::ExcMessage("internal error: " + owner->name() + " and " + c->name() +
+                                           " both take over the steps of " + p->name()));
+            owner = c;
           }
         if (owner != nullptr)
           {
@@ -66,14 +70,15 @@ namespace ember
   {
     // Providers before their readers (a topological order of the data flow),
     // otherwise in stage order.
+    const auto reads_from = [&fields](const Physics<dim> *reader, const Physics<dim> *provider) {
+      const auto readers = fields.readers_of(provider->name());
+      return reader != provider && std::find(readers.begin(), readers.end(), reader->name()) != readers.end();
+    };
     std::vector<Physics<dim> *> remaining = ordered;
     while (!remaining.empty())
       {
-        auto ready = std::find_if(remaining.begin(), remaining.end(), [&](const Physics<dim> *p) {
-          return std::none_of(remaining.begin(), remaining.end(), [&](const Physics<dim> *q) {
-            const auto readers = fields.readers_of(q->name());
-            return q != p && std::find(readers.begin(), readers.end(), p->name()) != readers.end();
-          });
+        const auto ready = std::find_if(remaining.begin(), remaining.end(), [&](const Physics<dim> *p) {
+          return std::none_of(remaining.begin(), remaining.end(), [&](const Physics<dim> *q) { return reads_from(p, q); });
         });
         AssertThrow(ready != remaining.end(),
                     dealii::ExcMessage("internal error: the physics read each other's fields in a circle"));

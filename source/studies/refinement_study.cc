@@ -111,8 +111,8 @@ namespace ember
               }
             if (settings.writes_output)
               {
-                results    = simulation.results();
                 n_unknowns = simulation.n_unknowns();
+                simulation.write_results(results);
               }
           }
         if (exact)

@@ -110,11 +110,11 @@ namespace ember
     TransientCriticalitySearch<dim>::delta_at(const double T) const
     {
       const auto &step = model.first_step();
-      return frank_kamenetskii::delta(material.density(),
+      return frank_kamenetskii::delta(material.density("the criticality search (delta)"),
                                       step.heat_of_reaction,
                                       step.Z,
                                       step.activation_temperature,
-                                      material.conductivity(),
+                                      material.conductivity("the criticality search (delta)"),
                                       scene.get_double("Chemistry/Criticality/Size"),
                                       T);
     }
@@ -237,11 +237,11 @@ namespace ember
       const double      T_c         = 0.5 * (low + high);
       const double      delta_c     = delta_at(T_c);
       const double      reference   = frank_kamenetskii::critical_delta(geometry);
-      const double      T_c_formula = frank_kamenetskii::critical_temperature(material.density(),
+      const double      T_c_formula = frank_kamenetskii::critical_temperature(material.density("the criticality search"),
                                                                          step.heat_of_reaction,
                                                                          step.Z,
                                                                          step.activation_temperature,
-                                                                         material.conductivity(),
+                                                                         material.conductivity("the criticality search"),
                                                                          scene.get_double("Chemistry/Criticality/Size"),
                                                                          reference);
       const double delta_error      = std::abs(delta_c - reference) / reference;

@@ -37,6 +37,11 @@ namespace ember
     virtual std::string
     name() const = 0;
 
+    /** Publish what it provides to the physics (a heat source); after every physics' publish(). */
+    virtual void
+    publish()
+    {}
+
     /** Look up the fields it exchanges; after every physics' connect(). */
     virtual void
     connect()

@@ -79,6 +79,8 @@ namespace ember
     ReactorStates *               state         = nullptr;
     IgnitionRecord *              ignition      = nullptr;
     PointReactors::Settings       settings;
+    /** rho: the reaction heat per volume is rho q. */
+    double                        rho;
     unsigned int                  m = 0; ///< species
     /** The field's version after our last step: another change restarts the integrator. */
     unsigned long version_seen = 0;
@@ -125,6 +127,18 @@ namespace ember
                            "Chemistry/ARKODE tolerances or use Heat/Linear solver/Solver = mumps"};
     bool             restart = false;
 
+    /** The shape values, weights and first point of every owned cell. */
+    void
+    copy_cell_shapes();
+    /** The two blocks of unknowns: temperature coefficients and mass fractions. */
+    void
+    partition_unknowns();
+    /** The owned rows of fixed temperatures; constraints between unknowns are refused. */
+    void
+    find_fixed_rows();
+    /** Matrices and vectors of the system, with heat's sparsity. */
+    void
+    allocate_system();
     void
     create_integrator(double t, double dt);
     /** counters = previous + the current integrator's totals. */

@@ -31,6 +31,8 @@ namespace ember
     std::string
     name() const override;
     void
+    publish() override;
+    void
     connect() override;
     std::vector<std::string>
     takes_over() const override;
@@ -54,6 +56,9 @@ namespace ember
     const ReactionModel *         model       = nullptr;
     ThermalField<dim> *           temperature = nullptr;
     bool                          search;
+    /** rho and k of the material. */
+    double rho;
+    double k;
     /** The source is the model's times this (delta / delta of the scene). */
     double source_scale = 1;
     double delta_c      = -1;

@@ -2,6 +2,8 @@
 
 #include <deal.II/grid/tria.h>
 
+#include <ember/discretization/quadrature_point_state.h>
+
 #include <vector>
 
 namespace ember
@@ -21,16 +23,7 @@ namespace ember
     void
     reinit(const dealii::Triangulation<dim> &triangulation, const unsigned int n_points_per_cell, const T &initial = T())
     {
-      points_per_cell = n_points_per_cell;
-      offsets.assign(triangulation.n_active_cells(), static_cast<unsigned int>(-1));
-      unsigned int n = 0;
-      for (const auto &cell : triangulation.active_cell_iterators())
-        if (cell->is_locally_owned())
-          {
-            offsets[cell->active_cell_index()] = n;
-            n += n_points_per_cell;
-          }
-      values.assign(n, initial);
+      values.assign(number_points_of_owned_cells(triangulation, n_points_per_cell, offsets), initial);
     }
 
     template <class CellIterator>
@@ -86,7 +79,6 @@ namespace ember
     }
 
   private:
-    unsigned int              points_per_cell = 0;
     std::vector<unsigned int> offsets;
     std::vector<T>            values;
   };

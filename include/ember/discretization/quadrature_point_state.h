@@ -8,6 +8,29 @@
 namespace ember
 {
   /**
+   * Number the @p n_points_per_cell points of each locally owned cell of
+   * @p triangulation cell after cell (in active-cell order): @p offsets gets
+   * the first point of each cell by active index (-1 for cells not owned);
+   * returns the number of points.
+   */
+  template <int dim>
+  unsigned int
+  number_points_of_owned_cells(const dealii::Triangulation<dim> &triangulation,
+                               const unsigned int                n_points_per_cell,
+                               std::vector<unsigned int> &       offsets)
+  {
+    offsets.assign(triangulation.n_active_cells(), static_cast<unsigned int>(-1));
+    unsigned int n = 0;
+    for (const auto &cell : triangulation.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          offsets[cell->active_cell_index()] = n;
+          n += n_points_per_cell;
+        }
+    return n;
+  }
+
+  /**
    * Material state at the quadrature points of the locally owned cells:
    * @p n_components doubles at each of @p n_points_per_cell points, stored
    * contiguously cell after cell (in active-cell order). It belongs to the
@@ -91,15 +114,8 @@ namespace ember
                                const unsigned int                n_points_per_cell,
                                const unsigned int                n_components)
   {
-    components = n_components;
-    offsets.assign(triangulation.n_active_cells(), static_cast<unsigned int>(-1));
-    unsigned int n = 0;
-    for (const auto &cell : triangulation.active_cell_iterators())
-      if (cell->is_locally_owned())
-        {
-          offsets[cell->active_cell_index()] = n;
-          n += n_points_per_cell;
-        }
+    components         = n_components;
+    const unsigned int n = number_points_of_owned_cells(triangulation, n_points_per_cell, offsets);
     data.reinit(n * components);
   }
 } // namespace ember

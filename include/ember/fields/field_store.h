@@ -62,8 +62,10 @@ namespace ember
       AssertThrow(find_entry(name) == nullptr,
                   dealii::ExcMessage("internal error: '" + name + "' is published by " +
                                      find_entry(name)->provider + " and by " + provider));
-      // The type check in find() keeps const objects const.
-      entries.push_back({name, std::type_index(typeid(T)), const_cast<void *>(static_cast<const void *>(&object)), provider, {}});
+      // Keyed on T*, whose pointee keeps its const: find() must ask for the
+      // same constness, so a const object is never handed out writable.
+      entries.push_back(
+        {name, std::type_index(typeid(T *)), const_cast<void *>(static_cast<const void *>(&object)), provider, {}});
     }
 
     /** The object published as @p name, or nullptr; @p reader is recorded as reading it. */
@@ -74,7 +76,7 @@ namespace ember
       const Entry *entry = find_entry(name);
       if (entry == nullptr)
         return nullptr;
-      AssertThrow(entry->type == std::type_index(typeid(T)),
+      AssertThrow(entry->type == std::type_index(typeid(T *)),
                   dealii::ExcMessage("internal error: '" + name + "' is read as another type than " +
                                      entry->provider + " published"));
       entry->add_reader(reader);

@@ -10,7 +10,7 @@ namespace ember
   /**
    * The semi-discrete conduction equation of the temperature field,
    *   M dT/dt = b(t) - K T,
-   * for an integrator that takes over heat's clock (the monolithic
+   * for an integrator that takes over heat's steps (the monolithic
    * thermal-chemical coupling, fields::heat_operator). Heat provides it.
    */
   template <int dim>
@@ -38,6 +38,10 @@ namespace ember
     /** The constraints (fixed temperatures, hanging nodes) at the last assembly. */
     virtual const dealii::AffineConstraints<double> &
     constraints() const = 0;
+
+    /** Whether heat enters through a volumetric source or flux boundaries (part of the load). */
+    virtual bool
+    has_sources() const = 0;
 
     /** Whether the sources or boundary data depend on time (the loads must be rebuilt). */
     virtual bool

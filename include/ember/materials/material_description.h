@@ -29,21 +29,25 @@ namespace ember
     static void
     declare_parameters(dealii::ParameterHandler &prm);
 
-    /** Read and check the scene's material. */
+    /**
+     * Read and check the scene's material: values given twice must agree.
+     * Nothing is assumed: a property no entry gives is an error when a
+     * physics asks for it (below), naming what needs it.
+     */
     explicit MaterialDescription(const Scene &scene);
 
-    /** rho (kg/m^3). */
+    /** rho (kg/m^3); @p needed_by says what needs it, for the message when it is not given. */
     double
-    density() const;
+    density(const std::string &needed_by) const;
     /** c (J/(kg K)). */
     double
-    specific_heat() const;
+    specific_heat(const std::string &needed_by) const;
     /** k (W/(m K)). */
     double
-    conductivity() const;
+    conductivity(const std::string &needed_by) const;
     /** rho c (J/(m^3 K)). */
     double
-    volumetric_heat_capacity() const;
+    volumetric_heat_capacity(const std::string &needed_by) const;
 
     /** The mechanical model of Material/Model, with this density, every parameter checked. */
     std::unique_ptr<MaterialModel>
@@ -51,8 +55,12 @@ namespace ember
 
   private:
     const Scene &scene;
-    double       rho;
-    double       c;
-    double       k;
+    /** The values given; 0: none. */
+    double rho;
+    double c;
+    double k;
+
+    double
+    required(double value, const std::string &name, const std::string &needed_by) const;
   };
 } // namespace ember

@@ -123,7 +123,9 @@ namespace ember
     , with_temperature_field(context.others_provide(fields::temperature))
   {
     const Scene &scene    = context.scene;
-    specific_heat         = context.material.specific_heat();
+    specific_heat         = context.material.specific_heat("chemistry (c dT/dt = q at the reacting points)");
+    if (with_temperature_field)
+      rho_c = context.material.volumetric_heat_capacity("chemistry's reaction heat given to the temperature field");
     ignition_temperature  = scene.get_nonnegative_double("Chemistry/Ignition temperature");
     ignition_heating_rate = scene.get_nonnegative_double("Chemistry/Ignition heating rate");
     settings              = PointReactors::settings_of_scene(scene);
@@ -271,14 +273,19 @@ namespace ember
       {
         const auto T0 = parse_function<dim>(context.scene, "Chemistry/Initial temperature");
         T0->set_time(start_time);
+        int not_positive = 0, above_ignition = 0;
         for (unsigned int p = 0; p < state.n_points(); ++p)
           {
             state.temperature(p) = T0->value(positions[p]);
-            if (!(state.temperature(p) > 0))
-              context.scene.fail("Chemistry/Initial temperature", "must be positive (K)");
-            if (ignition_temperature > 0 && state.temperature(p) >= ignition_temperature)
-              context.scene.fail("Chemistry/Ignition temperature", "must be above the initial temperature");
+            not_positive |= !(state.temperature(p) > 0);
+            above_ignition |= ignition_temperature > 0 && state.temperature(p) >= ignition_temperature;
           }
+        // Every rank refuses together, before the collective calls that follow.
+        const MPI_Comm comm = context.domain.communicator();
+        if (dealii::Utilities::MPI::max(not_positive, comm) > 0)
+          context.scene.fail("Chemistry/Initial temperature", "must be positive (K)");
+        if (dealii::Utilities::MPI::max(above_ignition, comm) > 0)
+          context.scene.fail("Chemistry/Ignition temperature", "must be above the initial temperature");
         initial_uniform_temperature = state.temperature(0);
       }
     dealii::Point<dim> where;
@@ -297,7 +304,6 @@ namespace ember
   void
   Chemistry<dim>::publish_reaction_heat(const std::vector<double> &before)
   {
-    const double rho_c = context.material.volumetric_heat_capacity();
     for (unsigned int p = 0; p < state.n_points(); ++p)
       reaction_heat.point(p)[0] = rho_c * (state.temperature(p) - before[p]);
   }

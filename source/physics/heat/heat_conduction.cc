@@ -92,8 +92,10 @@ namespace ember
     : context(context)
   {
     const Scene &scene = context.scene;
-    conductivity       = context.material.conductivity();
+    conductivity       = context.material.conductivity("heat conduction");
     time_integration   = scene.get("Heat/Time integration");
+    // A steady field takes no heat and has no mass term: rho c is not needed.
+    rho_c = time_integration == "steady" ? 0.0 : context.material.volumetric_heat_capacity("transient heat conduction (rho c)");
     theta              = time_integration == "crank nicolson" ? 0.5 : 1.0;
 
     source                    = parse_function<dim>(scene, "Heat/Source");
@@ -145,8 +147,8 @@ namespace ember
   HeatConduction<dim>::describe_step() const
   {
     if (!is_transient())
-      return context.fields.has(fields::heat_source) ? "steady conduction with a temperature-dependent source, Newton's method" :
-                                                       "steady conduction, one linear solve";
+      return steady_source != nullptr ? "steady conduction with a temperature-dependent source, Newton's method" :
+                                        "steady conduction, one linear solve";
     return std::string(time_integration == "crank nicolson" ? "Crank-Nicolson" : "backward Euler") +
            " conduction, one linear solve";
   }
@@ -191,7 +193,7 @@ namespace ember
 
     temperature = std::make_unique<ThermalField<dim>>(context.discretization,
                                                       context.domain,
-                                                      context.material.volumetric_heat_capacity(),
+                                                      rho_c,
                                                       context.scene,
                                                       context.timer);
     temperature->attach(field_constraints, homogeneous_constraints, sparsity_pattern);
@@ -215,6 +217,13 @@ namespace ember
 
   template <int dim>
   void
+  HeatConduction<dim>::connect()
+  {
+    steady_source = context.fields.template find<PointHeatSource<dim>>(fields::heat_source, name());
+  }
+
+  template <int dim>
+  void
   HeatConduction<dim>::initialize(const double start_time)
   {
     initial_temperature->set_time(start_time);
@@ -226,8 +235,7 @@ namespace ember
   void
   HeatConduction<dim>::solve_steady()
   {
-    point_source = context.fields.template find<PointHeatSource<dim>>(fields::heat_source, name());
-    if (point_source != nullptr)
+    if (steady_source != nullptr)
       {
         solve_steady_newton(40);
         return;
@@ -249,6 +257,7 @@ namespace ember
   {
     const double t         = context.scene.get_double("Time/Start time");
     bool         converged = false;
+    point_source           = steady_source;
     try
       {
         for (unsigned int it = 0; it < max_iterations && !converged; ++it)
@@ -272,6 +281,7 @@ namespace ember
         converged = false;
       }
     matrix_time_step = -1;
+    point_source     = nullptr;
     if (!converged)
       throw NoSteadySolution("heat: no steady temperature found (Newton did not converge in " +
                              std::to_string(max_iterations) + " iterations)");
@@ -300,7 +310,7 @@ namespace ember
     // The steady operator: K with boundary terms, and the loads with the
     // lifting of fixed temperatures (constrained rows: K_cc T = K_cc g).
     assemble({time, time, true, 1.0, 0.0}, true, stiffness, load);
-    assemble_mass(context.material.volumetric_heat_capacity(), mass);
+    assemble_mass(rho_c, mass);
   }
 
   template <int dim>
@@ -315,6 +325,13 @@ namespace ember
   HeatConduction<dim>::constraints() const
   {
     return field_constraints;
+  }
+
+  template <int dim>
+  bool
+  HeatConduction<dim>::has_sources() const
+  {
+    return has_source || !flux_ids.empty();
   }
 
   template <int dim>
@@ -338,7 +355,7 @@ namespace ember
                         new_time,
                         steady,
                         steady ? 1.0 : theta,
-                        steady ? 0.0 : context.material.volumetric_heat_capacity() / time_step};
+                        steady ? 0.0 : rho_c / time_step};
     {
       dealii::TimerOutput::Scope scope(context.timer, "heat: assembly");
       assemble(w, rebuild_matrix, system_matrix, system_rhs);

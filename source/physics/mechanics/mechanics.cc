@@ -205,7 +205,10 @@ namespace ember
     viscosity_linear      = scene.get_nonnegative_double("Mechanics/Bulk viscosity linear");
     initial_temperature   = scene.get_positive_double("Mechanics/Temperature");
     plastic_work_to_heat  = scene.get_nonnegative_double("Mechanics/Plastic work to heat");
-    specific_heat         = context.material.specific_heat();
+    // Without a temperature field each point heats itself: then c is needed.
+    specific_heat = context.others_provide(fields::temperature) ?
+                      0.0 :
+                      context.material.specific_heat("mechanics' adiabatic heating of its points (heat is not enabled)");
     use_mean_dilatation   = scene.get_bool("Mechanics/Mean dilatation");
     energy_error_limit    = scene.get_nonnegative_double("Mechanics/Energy error limit");
     minimum_step_fraction = scene.get_nonnegative_double("Mechanics/Minimum step fraction");

@@ -85,6 +85,8 @@ namespace ember
     SimulationContext<dim>         context;
     ReactionModel                  model;
     double                         specific_heat;
+    /** rho c, with a temperature field: the reaction heat as energy density. */
+    double                         rho_c = 0;
     double                         ignition_temperature;
     double                         ignition_heating_rate;
     PointReactors::Settings        settings;

@@ -37,7 +37,7 @@ namespace ember
    *
    * Heat publishes its temperature field (fields::temperature), which others
    * read and hand heat to, and its semi-discrete operator
-   * (fields::heat_operator) for integrators that take over its clock. A
+   * (fields::heat_operator) for integrators that take over its steps. A
    * steady solve with a published temperature-dependent source
    * (fields::heat_source) is Newton's method.
    */
@@ -61,6 +61,8 @@ namespace ember
     setup() override;
     void
     publish() override;
+    void
+    connect() override;
     bool
     is_transient() const override;
     StepKind
@@ -96,6 +98,8 @@ namespace ember
     const dealii::AffineConstraints<double> &
     constraints() const override;
     bool
+    has_sources() const override;
+    bool
     data_depend_on_time() const override;
 
   private:
@@ -130,6 +134,8 @@ namespace ember
     SimulationContext<dim> context;
 
     double      conductivity;
+    /** rho c (0 for a steady solve, which needs none). */
+    double      rho_c;
     std::string time_integration;
     double      theta;
     bool        use_nitsche = false;
@@ -161,7 +167,9 @@ namespace ember
     unsigned long                            linear_iterations = 0;
     unsigned long                            n_solves          = 0;
     unsigned int                             last_iterations   = 0;
-    /** A temperature-dependent source of a steady Newton iteration (a coupling's), or null. */
+    /** A temperature-dependent source a coupling publishes for the steady solve, or null. */
+    const PointHeatSource<dim> *steady_source = nullptr;
+    /** The source of the Newton iteration under way (null outside it). */
     const PointHeatSource<dim> *point_source = nullptr;
     /** Heat the scene's source and flux boundaries gave in the last assembly, per unit time (W). */
     double source_power = 0;
