@@ -8,6 +8,7 @@
 #include <ember/base/scene.h>
 #include <ember/physics/registry.h>
 #include <ember/simulation.h>
+#include <ember/simulation/parameters.h>
 #include <ember/studies/refinement_study.h>
 #include <ember/studies/transient_criticality_search.h>
 

@@ -13,6 +13,7 @@
 #include <ember/materials/material_description.h>
 #include <ember/physics/registry.h>
 #include <ember/simulation.h>
+#include <ember/simulation/scene_checks.h>
 #include <ember/simulation/run_report.h>
 #include <ember/simulation/time_scheme.h>
 

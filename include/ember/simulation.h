@@ -7,6 +7,7 @@
 #include <deal.II/base/timer.h>
 
 #include <ember/base/json_writer.h>
+#include <ember/simulation/run_options.h>
 #include <ember/verification/error_norms.h>
 
 #include <memory>
@@ -37,56 +38,6 @@ namespace ember
   template <int dim>
   class FieldOutput;
   class TimeSeries;
-
-  /** What the command line adds to a scene. */
-  struct RunOptions
-  {
-    /** --output-dir; empty: the scene's Output/Directory. */
-    std::string output_directory;
-    /**
-     * --deterministic: leave wall-clock times, progress and the timer table
-     * out of the screen log (summary.json keeps them), for regression tests.
-     */
-    bool deterministic = false;
-    /** No screen log at all (the trial runs of a study, which logs them itself). */
-    bool quiet = false;
-  };
-
-  /** How one run of a scene ended, for studies that run a scene many times. */
-  struct RunOutcome
-  {
-    /** Whether a physics' stop criterion (ignition) ended the run before End time. */
-    bool stopped_by_physics = false;
-    /** The time the run reached. */
-    double end_time = 0;
-    /** What summary.json holds. */
-    JsonValue summary;
-  };
-
-  /** The output folder: --output-dir, else Output/Directory, else output/<scene>. */
-  std::string
-  output_directory(const Scene &scene, const RunOptions &options);
-
-  /**
-   * The head of summary.json: version, scene, dimension, physics, method,
-   * ranks and output folder (what a run, or a study of runs, ran).
-   */
-  JsonValue
-  summary_header(const Scene &scene, unsigned int dim, MPI_Comm comm, const std::string &directory);
-
-  /** Declare every parameter of Ember: global sections, every registered physics and coupling. */
-  void
-  declare_all_parameters(dealii::ParameterHandler &prm);
-
-  /**
-   * The checks a scene must pass before anything is built or written: the
-   * enabled physics exist, every field one of them requires is provided by
-   * another, no field has two providers, no coupling parameter is set for a
-   * coupling whose physics are not all enabled, the clock is sensible.
-   * Returns the enabled physics.
-   */
-  std::vector<std::string>
-  check_scene(const Scene &scene);
 
   /** What one run of a scene differs in from the next (a cycle of a refinement study). */
   struct RunSettings

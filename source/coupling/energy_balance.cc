@@ -48,6 +48,11 @@ namespace ember
     const double error = std::abs(gain - given) / std::max(scale, 1e-300);
     results["coupled_energy_balance_error"] = error;
     s << " (relative difference " << error << ")";
+    if (!temperature->not_conservative().empty())
+      {
+        context.log << s.str() << ", not enforced: " << temperature->not_conservative() << std::endl;
+        return;
+      }
     context.log << s.str() << std::endl;
     if (scale > 0 && !(error <= 1e-6))
       throw RunError("energy balance: the temperature field gained " + std::to_string(gain) + " J, but " +

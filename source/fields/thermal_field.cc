@@ -110,7 +110,7 @@ namespace ember
               for (unsigned int q = 0; q < data.n_points(); ++q)
                 for (unsigned int i = 0; i < n; ++i)
                   for (unsigned int j = 0; j < n; ++j)
-                    local(i, j) += 1.0 * data.values(i, q) * data.values(j, q) * data.JxW[q];
+                    local(i, j) += data.values(i, q) * data.values(j, q) * data.JxW[q];
               homogeneous_constraints->distribute_local_to_global(local, data.dof_indices, projection_matrix);
             }
         projection_matrix.compress(dealii::VectorOperation::add);
@@ -210,6 +210,21 @@ namespace ember
   ThermalField<dim>::unbooked() const
   {
     return unbooked_reasons;
+  }
+
+  template <int dim>
+  void
+  ThermalField<dim>::note_not_conservative(const std::string &reason)
+  {
+    if (nonconservative_reasons.find(reason) == std::string::npos)
+      nonconservative_reasons += (nonconservative_reasons.empty() ? "" : "; ") + reason;
+  }
+
+  template <int dim>
+  const std::string &
+  ThermalField<dim>::not_conservative() const
+  {
+    return nonconservative_reasons;
   }
 
   template <int dim>

@@ -91,6 +91,13 @@ namespace ember
         }
   }
 
+  void
+  MaterialDescription::check(const Scene &scene)
+  {
+    for (const Property &property : thermal_properties())
+      read_property(scene, property);
+  }
+
   MaterialDescription::MaterialDescription(const Scene &scene)
     : scene(scene)
   {

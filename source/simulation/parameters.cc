@@ -13,7 +13,7 @@
 #include <ember/io/time_series.h>
 #include <ember/materials/material_description.h>
 #include <ember/physics/registry.h>
-#include <ember/simulation.h>
+#include <ember/simulation/parameters.h>
 
 namespace ember
 {

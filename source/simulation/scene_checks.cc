@@ -5,7 +5,7 @@
 #include <ember/coupling/registry.h>
 #include <ember/materials/material_description.h>
 #include <ember/physics/registry.h>
-#include <ember/simulation.h>
+#include <ember/simulation/scene_checks.h>
 
 #include <algorithm>
 #include <map>
@@ -62,8 +62,7 @@ namespace ember
     scene.get_positive_double("Time/Time step");
     check_fields(scene, enabled);
     CouplingRegistry::instance().check_scene(scene, enabled);
-    // The material data agree wherever they are given.
-    MaterialDescription{scene};
+    MaterialDescription::check(scene);
     return enabled;
   }
 } // namespace ember

@@ -3,6 +3,7 @@
 #include <ember/base/scene.h>
 #include <ember/geometry/domain.h>
 #include <ember/simulation/run_report.h>
+#include <ember/simulation/scene_checks.h>
 #include <ember/studies/refinement_study.h>
 #include <ember/verification/convergence_study.h>
 

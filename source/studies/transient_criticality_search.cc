@@ -5,6 +5,7 @@
 #include <ember/kinetics/reaction_model.h>
 #include <ember/materials/material_description.h>
 #include <ember/simulation.h>
+#include <ember/simulation/parameters.h>
 #include <ember/simulation/run_report.h>
 #include <ember/studies/transient_criticality_search.h>
 

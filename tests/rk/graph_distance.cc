@@ -15,6 +15,7 @@
 #include <ember/rk/domain_distance.h>
 #include <ember/rk/particle_cloud.h>
 #include <ember/simulation.h>
+#include <ember/simulation/parameters.h>
 
 #include <cmath>
 #include <cstdio>

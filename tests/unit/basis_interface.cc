@@ -20,6 +20,7 @@
 #include <ember/discretization/basis.h>
 #include <ember/geometry/domain.h>
 #include <ember/simulation.h>
+#include <ember/simulation/parameters.h>
 
 #include <cmath>
 #include <fstream>

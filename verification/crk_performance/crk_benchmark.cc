@@ -15,6 +15,7 @@
 #include <ember/rk/particle_cloud.h>
 #include <ember/rk/reproducing_kernel.h>
 #include <ember/simulation.h>
+#include <ember/simulation/parameters.h>
 
 #include <chrono>
 #include <cstdio>

@@ -107,6 +107,16 @@ namespace ember
     const std::string &
     unbooked() const;
 
+    /**
+     * Say that the field's own solver does not conserve heat exactly (VCI's
+     * corrected test gradients in conduction), for @p reason: the account's
+     * difference is then reported but not enforced.
+     */
+    void
+    note_not_conservative(const std::string &reason);
+    const std::string &
+    not_conservative() const;
+
     /** Whether the field's solver steps it in time (false: one steady solve); set by heat. */
     void
     set_evolves_in_time(bool evolves);
@@ -139,6 +149,7 @@ namespace ember
     std::unique_ptr<LinearSolver>               projection_solver;
     unsigned long                               changes = 0;
     std::string                                 unbooked_reasons;
+    std::string                                 nonconservative_reasons;
     bool                                        evolves = true;
     std::vector<std::pair<std::string, double>> ledger;
 

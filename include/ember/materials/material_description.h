@@ -29,6 +29,10 @@ namespace ember
     static void
     declare_parameters(dealii::ParameterHandler &prm);
 
+    /** Refuse a scene whose material data disagree (before anything is built). */
+    static void
+    check(const Scene &scene);
+
     /**
      * Read and check the scene's material: values given twice must agree.
      * Nothing is assumed: a property no entry gives is an error when a

@@ -62,7 +62,7 @@ namespace ember
    * How a physics advances over a step; it orders the time scheme. Explicit
    * dynamics comes first (its sub-steps release heat over the step), then
    * implicit fields (conduction spreads that heat), then local stiff systems
-   * (point chemistry, which so reacts at the step's last temperature).
+   * (point chemistry, which then reacts at the step's latest temperature).
    */
   enum class StepKind
   {
@@ -76,8 +76,11 @@ namespace ember
    * advances its own equations only and never knows another physics: what it
    * exchanges goes through the FieldStore, and what joins two physics is a
    * Coupling. The simulation constructs only the physics the scene enables,
-   * builds the shared basis, calls setup() on each, then connect(), and runs
-   * the time scheme. Timer sections are named "<name>: <what>".
+   * builds the shared basis, calls setup() on each, then publish() on every
+   * physics and coupling, then connect(), and runs the time scheme. A
+   * physics looks up what it reads in connect(), so that the data flow (and
+   * the order of the starts) knows every reader. Timer sections are named
+   * "<name>: <what>".
    *
    * A physics class also has two static members the registry reads before
    * anything is built: provided_fields() (names from fields::) and

@@ -11,10 +11,23 @@
 #include <memory>
 #include <string>
 
+#include <ember/simulation/run_options.h>
+
 namespace ember
 {
   class Scene;
-  struct RunOptions;
+
+  /** The output folder: --output-dir, else Output/Directory, else output/<scene>. */
+  std::string
+  output_directory(const Scene &scene, const RunOptions &options);
+
+  /**
+   * The head of summary.json: version, scene, dimension, physics, method,
+   * ranks and output folder (what a run, or a study of runs, ran).
+   */
+  JsonValue
+  summary_header(const Scene &scene, unsigned int dim, MPI_Comm comm, const std::string &directory);
+
 
   /**
    * The frame of a run or of a study of runs: its output folder (a summary
@@ -37,7 +50,7 @@ namespace ember
     timer();
     const std::string &
     directory() const;
-    /** summary.json as it grows; its head is written at construction. */
+    /** summary.json as it grows in memory (its head made at construction); written at the end. */
     JsonValue &
     summary();
 

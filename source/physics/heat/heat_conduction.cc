@@ -201,6 +201,10 @@ namespace ember
     // without being booked: the energy ledger then does not close the account.
     if (!fixed_ids.empty() || !convective_ids.empty())
       temperature->note_unbooked("fixed-temperature or convective boundaries exchange heat");
+    // The corrected test gradients need not sum to zero over the unknowns,
+    // so conduction need not conserve heat exactly.
+    if (basis.corrects_test_gradients())
+      temperature->note_not_conservative("VCI's corrected test gradients make conduction conserve heat only approximately");
     temperature->set_evolves_in_time(is_transient());
 
     context.log << "  heat: " << time_integration << (use_nitsche ? ", Nitsche boundary" : "")

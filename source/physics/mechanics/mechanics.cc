@@ -396,6 +396,8 @@ namespace ember
 
     material_state.reinit(tria, n_q, material->n_state_variables());
     points.reinit(tria, n_q);
+    if (context.others_provide(fields::temperature))
+      dissipated_heat.reinit(tria, n_q, 2);
   }
 
   template <int dim>
@@ -420,10 +422,8 @@ namespace ember
   {
     // The heat the points dissipate goes to a temperature field when there
     // is one; otherwise each point keeps it (adiabatic heating).
-    if (!context.others_provide(fields::temperature))
-      return;
-    dissipated_heat.reinit(context.domain.triangulation(), basis().cell_quadrature().size(), 2);
-    context.fields.publish(fields::dissipated_heat, dissipated_heat, name());
+    if (context.others_provide(fields::temperature))
+      context.fields.publish(fields::dissipated_heat, dissipated_heat, name());
   }
 
   template <int dim>
@@ -525,8 +525,8 @@ namespace ember
   Mechanics<dim>::publish_dissipated_heat()
   {
     // The plastic share of the dissipation and all of the viscous work since
-    // the last hand-over; the coupling that takes it zeroes nothing here, the
-    // marks below say what was handed over.
+    // the last hand-over; the marks say what was handed over, so the next
+    // step publishes only what it adds.
     for (unsigned int p = 0; p < points.size(); ++p)
       {
         MechanicsPoint &point   = points[p];
