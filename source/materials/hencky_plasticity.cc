@@ -1,5 +1,6 @@
 #include <deal.II/base/symmetric_tensor.h>
 
+#include <ember/base/symmetric_eigen.h>
 #include <ember/materials/elastic_constants.h>
 #include <ember/materials/hencky_plasticity.h>
 
@@ -47,16 +48,15 @@ namespace ember
       trial.J = admissible_jacobian(F, model_name);
 
       const dealii::Tensor<2, 3> b_trial = F * dealii::Tensor<2, 3>(unpack(inverse_plastic_metric)) * dealii::transpose(F);
-      // Jacobi rotations: slower than the closed-form solvers but accurate to
-      // round-off for close or equal eigenvalues, which uniaxial and
-      // hydrostatic states always have.
-      const auto eigen = dealii::eigenvectors(dealii::symmetrize(b_trial), dealii::SymmetricTensorEigenvectorMethod::jacobi);
+      // Accurate to round-off for close or equal eigenvalues, which uniaxial
+      // and hydrostatic states always have (the closed-form solvers are not).
+      const SymmetricEigenpairs eigen = symmetric_eigenpairs(dealii::symmetrize(b_trial));
       for (unsigned int i = 0; i < 3; ++i)
         {
-          if (!(eigen[i].first > 0))
+          if (!(eigen.values[i] > 0))
             throw RunError("material model " + model_name + ": elastic left Cauchy-Green tensor is not positive definite");
-          trial.log_strain[i] = 0.5 * std::log(eigen[i].first);
-          trial.direction[i]  = eigen[i].second;
+          trial.log_strain[i] = 0.5 * std::log(eigen.values[i]);
+          trial.direction[i]  = eigen.vectors[i];
         }
       return trial;
     }

@@ -2,12 +2,18 @@
 // that sets the CFL length (against closed forms, and where
 // dealii::eigenvalues' discriminant goes negative by round-off), the
 // embedded deformation gradient of plane strain and axisymmetry, and the
-// mean-dilatation stresses of a homogeneous deformation.
+// mean-dilatation stresses of a homogeneous deformation; the symmetric
+// eigen-solver of the Hencky models against Jacobi rotations on every kind of
+// spectrum (distinct, two or three equal, nearly equal down to round-off,
+// a small deviator on a large mean).
 
 #include <deal.II/base/symmetric_tensor.h>
 
+#include <ember/base/symmetric_eigen.h>
 #include <ember/physics/mechanics/kinematics.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -49,6 +55,103 @@ namespace
     U[1][1]           = b;
     U[2][2]           = c;
     return R * U;
+  }
+
+  /** A rotation about a unit axis drawn from @p seed. */
+  Tensor<2, 3>
+  rotation(const unsigned int seed)
+  {
+    Tensor<1, 3> axis;
+    for (unsigned int d = 0; d < 3; ++d)
+      axis[d] = std::sin(1.3 * seed + 2.1 * d + 0.4);
+    axis /= axis.norm();
+    const double angle = 3.0 * std::sin(0.7 * seed + 1.0);
+    Tensor<2, 3> K;
+    K[0][1] = -axis[2];
+    K[0][2] = axis[1];
+    K[1][0] = axis[2];
+    K[1][2] = -axis[0];
+    K[2][0] = -axis[1];
+    K[2][1] = axis[0];
+    return identity() + std::sin(angle) * K + (1 - std::cos(angle)) * K * K;
+  }
+
+  /** Worst relative reconstruction, orthonormality and eigenvalue errors over one class of spectra. */
+  struct EigenErrors
+  {
+    double reconstruction = 0, orthonormality = 0, eigenvalue = 0, smallest = 0;
+  };
+
+  void
+  add_eigen_errors(const dealii::SymmetricTensor<2, 3> &A, EigenErrors &errors)
+  {
+    const SymmetricEigenpairs e     = symmetric_eigenpairs(A);
+    const double              scale = std::max(A.norm(), 1e-300);
+    Tensor<2, 3>              R;
+    for (unsigned int k = 0; k < 3; ++k)
+      R += e.values[k] * dealii::outer_product(e.vectors[k], e.vectors[k]);
+    errors.reconstruction = std::max(errors.reconstruction, (R - Tensor<2, 3>(A)).norm() / scale);
+    for (unsigned int a = 0; a < 3; ++a)
+      for (unsigned int b = 0; b < 3; ++b)
+        errors.orthonormality =
+          std::max(errors.orthonormality, std::abs(e.vectors[a] * e.vectors[b] - (a == b ? 1.0 : 0.0)));
+    std::array<double, 3> values = e.values;
+    std::sort(values.begin(), values.end(), std::greater<double>());
+    const auto reference = dealii::eigenvectors(A, dealii::SymmetricTensorEigenvectorMethod::jacobi);
+    for (unsigned int k = 0; k < 3; ++k)
+      errors.eigenvalue = std::max(errors.eigenvalue, std::abs(values[k] - reference[k].first) / scale);
+    errors.smallest = std::max(errors.smallest, std::abs(smallest_eigenvalue(A) - reference[2].first) / scale);
+  }
+
+  /** Q diag(l) Q^T over 2000 rotations Q, for spectra l = spectrum(k). */
+  template <typename Spectrum>
+  void
+  check_eigen_class(const std::string &name, const Spectrum &spectrum)
+  {
+    EigenErrors errors;
+    for (unsigned int k = 0; k < 2000; ++k)
+      {
+        const std::array<double, 3> l = spectrum(k);
+        Tensor<2, 3>                L;
+        for (unsigned int d = 0; d < 3; ++d)
+          L[d][d] = l[d];
+        const Tensor<2, 3> Q = rotation(k);
+        add_eigen_errors(dealii::symmetrize(Q * L * dealii::transpose(Q)), errors);
+      }
+    check(errors.reconstruction < 1e-14 && errors.orthonormality < 1e-14 && errors.eigenvalue < 1e-14,
+          "eigen-solver, " + name + ": |A - V L V^T|, |V^T V - I| and the eigenvalues against Jacobi rotations "
+          "within 1e-14 |A|");
+    // The invariants-only smallest eigenvalue is as good unless it is one of
+    // a nearly equal pair, where acos loses half the digits: ample for a
+    // stable step.
+    check(errors.smallest < 1e-8, "  the smallest eigenvalue from the invariants within 1e-8 |A|");
+  }
+
+  void
+  check_eigen_solver()
+  {
+    auto wave = [](const unsigned int k, const double phase) { return std::sin(0.37 * k + phase); };
+    check_eigen_class("distinct", [&](unsigned int k) {
+      return std::array<double, 3>{{1 + wave(k, 0), 2 + wave(k, 1), -1 + wave(k, 2)}};
+    });
+    check_eigen_class("two equal (uniaxial)", [&](unsigned int k) {
+      return std::array<double, 3>{{1 + wave(k, 0), 0.5, 0.5}};
+    });
+    check_eigen_class("nearly equal, gaps 1e-16 to 1e-1", [&](unsigned int k) {
+      const double gap = std::pow(10.0, -1.0 - 15.0 * (k % 101) / 100.0);
+      return std::array<double, 3>{{0.8, 0.8 + gap, 1.3 + wave(k, 1)}};
+    });
+    check_eigen_class("three nearly equal", [&](unsigned int k) {
+      const double gap = std::pow(10.0, -4.0 - 12.0 * (k % 53) / 52.0);
+      return std::array<double, 3>{{1, 1 + gap * wave(k, 0), 1 + gap * wave(k, 3)}};
+    });
+    check_eigen_class("small deviator on a large mean (an elastic b_e)", [&](unsigned int k) {
+      return std::array<double, 3>{{1 + 1e-6 * wave(k, 0), 1 + 1e-6 * wave(k, 1), 1 + 1e-6 * wave(k, 2)}};
+    });
+    EigenErrors errors;
+    add_eigen_errors(dealii::SymmetricTensor<2, 3>(), errors);
+    add_eigen_errors(dealii::unit_symmetric_tensor<3>(), errors);
+    check(errors.reconstruction == 0 && errors.eigenvalue == 0, "eigen-solver: 0 and I exactly");
   }
 } // namespace
 
@@ -115,7 +218,8 @@ main()
   const Tensor<2, 3>              F = rotated_stretch(0.3, 1.1, 0.8, 1.05);
   const std::vector<Tensor<2, 3>> Fs(4, F);
   const std::vector<double>       W{0.1, 0.2, 0.3, 0.4};
-  const auto                      F_bar = MeanDilatation::modified_gradients(Fs, W, 3);
+  std::vector<Tensor<2, 3>>       F_bar;
+  MeanDilatation::modified_gradients(Fs, W, 3, F_bar);
   double                          worst = 0;
   for (const auto &Fb : F_bar)
     worst = std::max(worst, (Fb - F).norm());
@@ -130,6 +234,8 @@ main()
   for (const auto &Pq : P)
     worst = std::max(worst, (Pq - P0).norm());
   check(worst < 1e-13, "mean dilatation: homogeneous P_eff = P");
+
+  check_eigen_solver();
 
   out << (all_passed ? "all passed" : "SOME FAILED") << std::endl;
   return all_passed ? 0 : 1;

@@ -91,7 +91,7 @@ namespace ember
     struct CellShape
     {
       std::vector<dealii::types::global_dof_index> dof_indices;
-      dealii::Table<2, double>                     values;
+      PointMajorTable<double>                      values;
       std::vector<double>                          JxW;
       unsigned int                                 first_point;
     };

@@ -1,7 +1,6 @@
 #pragma once
 
 #include <deal.II/base/point.h>
-#include <deal.II/base/table.h>
 #include <deal.II/base/tensor.h>
 #include <deal.II/base/types.h>
 
@@ -10,6 +9,55 @@
 
 namespace ember
 {
+  /**
+   * A table of one entry per (local unknown i, point q), stored point by
+   * point: the entries of all unknowns at one point are contiguous, the order
+   * in which the weak forms read them (sum over i at each q), so that a
+   * cell's loops stream through memory instead of striding by the number of
+   * points.
+   */
+  template <typename T>
+  class PointMajorTable
+  {
+  public:
+    /** n_dofs x n_points entries, all T(). */
+    void
+    reinit(const unsigned int n_dofs, const unsigned int n_points)
+    {
+      n_columns = n_dofs;
+      entries.assign(static_cast<std::size_t>(n_dofs) * n_points, T());
+    }
+
+    T &
+    operator()(const unsigned int i, const unsigned int q)
+    {
+      return entries[static_cast<std::size_t>(q) * n_columns + i];
+    }
+
+    const T &
+    operator()(const unsigned int i, const unsigned int q) const
+    {
+      return entries[static_cast<std::size_t>(q) * n_columns + i];
+    }
+
+    /** The n_dofs entries at point @p q, contiguous. */
+    const T *
+    at_point(const unsigned int q) const
+    {
+      return entries.data() + static_cast<std::size_t>(q) * n_columns;
+    }
+
+    std::size_t
+    n_elements() const
+    {
+      return entries.size();
+    }
+
+  private:
+    unsigned int   n_columns = 0;
+    std::vector<T> entries;
+  };
+
   /**
    * What a basis says about one cell (or boundary face) at a set of
    * quadrature points: the global indices of the unknowns whose shape
@@ -37,15 +85,15 @@ namespace ember
      */
     std::vector<double> mesh_JxW;
     /** values(i, q) of local unknown i at point q. */
-    dealii::Table<2, double> values;
+    PointMajorTable<double> values;
     /** gradients(i, q). */
-    dealii::Table<2, dealii::Tensor<1, dim>> gradients;
+    PointMajorTable<dealii::Tensor<1, dim>> gradients;
     /**
      * Gradients of the test functions where they differ from the trial
      * functions' (variationally consistent integration corrects the test
      * gradients only); empty otherwise. Use test_gradient().
      */
-    dealii::Table<2, dealii::Tensor<1, dim>> corrected_test_gradients;
+    PointMajorTable<dealii::Tensor<1, dim>> corrected_test_gradients;
     /** Outward unit normals (boundary faces only). */
     std::vector<dealii::Tensor<1, dim>> normals;
     /** A length for penalty terms: the cell size (FE) or support size (CRK). */
@@ -68,6 +116,14 @@ namespace ember
     {
       return corrected_test_gradients.n_elements() > 0 ? corrected_test_gradients(i, q) :
                                                          gradients(i, q);
+    }
+
+    /** The test gradients of all unknowns at point q, contiguous. */
+    const dealii::Tensor<1, dim> *
+    test_gradients_at_point(const unsigned int q) const
+    {
+      return corrected_test_gradients.n_elements() > 0 ? corrected_test_gradients.at_point(q) :
+                                                         gradients.at_point(q);
     }
 
     /** Size the tables for @p n_dofs unknowns at @p n_points points. */

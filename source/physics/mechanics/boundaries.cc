@@ -191,12 +191,42 @@ namespace ember
             }
   }
 
+  template <int dim>
+  void
+  Mechanics<dim>::find_forced_faces()
+  {
+    // Which terms each boundary face carries does not change: the force
+    // loop reads this list instead of asking every face of every cell.
+    const unsigned int n_faces = dealii::GeometryInfo<dim>::faces_per_cell;
+    forced_faces.assign(context.domain.triangulation().n_active_cells(), {});
+    for (const auto &cell : context.domain.triangulation().active_cell_iterators())
+      if (cell->is_locally_owned())
+        for (unsigned int face = 0; face < n_faces; ++face)
+          {
+            if (!cell->face(face)->at_boundary())
+              continue;
+            const auto id = cell->face(face)->boundary_id();
+            ForcedFace f;
+            f.face      = face;
+            f.tracted   = traction_ids.count(id) > 0;
+            f.contact   = contact_ids.count(id) > 0;
+            f.velocity  = velocity_ids.count(id) > 0;
+            f.penalized = !strong_boundaries && (f.velocity || symmetry_ids.count(id) > 0);
+            if (!f.tracted && !f.contact && !f.penalized)
+              continue;
+            f.slot       = face_slot[cell->active_cell_index() * n_faces + face];
+            f.cell_local = face_to_cell_indices(face_shape(cell, face), cell_shape(cell));
+            forced_faces[cell->active_cell_index()].push_back(std::move(f));
+          }
+  }
+
 #define EMBER_INSTANTIATE_BOUNDARIES(dim)                                                          \
   template void                                      Mechanics<dim>::assemble_lumped_mass();       \
   template std::map<dealii::types::boundary_id, int> Mechanics<dim>::symmetry_axes() const;        \
   template void                                      Mechanics<dim>::find_held_unknowns();         \
   template void                                      Mechanics<dim>::impose_held_velocities(double); \
-  template void                                      Mechanics<dim>::allocate_penalty_faces();
+  template void                                      Mechanics<dim>::allocate_penalty_faces();       \
+  template void                                      Mechanics<dim>::find_forced_faces();
 
   EMBER_INSTANTIATE_BOUNDARIES(2)
   EMBER_INSTANTIATE_BOUNDARIES(3)

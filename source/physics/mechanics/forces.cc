@@ -38,33 +38,27 @@ namespace ember
     dealii::TimerOutput::Scope scope(context.timer, "mechanics: forces");
     for (unsigned int c = 0; c < dim; ++c)
       {
-        internal_force[c] = 0;
-        boundary_force[c] = 0;
+        std::fill(relevant_force[c].begin(), relevant_force[c].end(), 0.0);
+        std::fill(relevant_boundary_force[c].begin(), relevant_boundary_force[c].end(), 0.0);
         traction[c]->set_time(t);
       }
 
-    CellState                            s;
-    ForceTotals                          totals;
-    std::array<std::vector<double>, dim> f_local, b_local;
+    CellState   s;
+    ForceTotals totals;
     for (const auto &cell : context.domain.triangulation().active_cell_iterators())
       if (cell->is_locally_owned() && totals.failure.empty())
         {
           const ShapeData<dim> &data = cell_shape(cell);
           if (!cell_kinematics(cell, data, s, totals) || !update_material(cell, data, dt, s, totals))
             continue;
-          if (use_mean_dilatation)
-            MeanDilatation::effective_stresses(s.F,
-                                               s.F_material,
-                                               s.W,
-                                               geometry == MechanicsGeometry::plane_strain ? 2 : 3,
-                                               s.P);
+          limit_stable_step(data, s, totals);
           add_bulk_viscosity(cell, dt, s, totals);
-          add_internal_force(data, s, f_local);
-          add_boundary_forces(cell, data, s, b_local, totals);
-          for (unsigned int c = 0; c < dim; ++c)
+          add_internal_force(data, s);
+          scatter(cell, s.f, relevant_force);
+          if (!forced_faces[cell->active_cell_index()].empty())
             {
-              internal_force[c].add(data.dof_indices, f_local[c]);
-              boundary_force[c].add(data.dof_indices, b_local[c]);
+              add_boundary_forces(cell, data, s, totals);
+              scatter(cell, s.f_boundary, relevant_boundary_force);
             }
         }
     finish_forces(t, totals);
@@ -77,27 +71,33 @@ namespace ember
                                   CellState &           s,
                                   ForceTotals &         totals) const
   {
-    const unsigned int n  = data.n_dofs();
-    const unsigned int nq = data.n_points();
-    const auto &       positions = cell_relevant[cell->active_cell_index()];
-    for (unsigned int c = 0; c < dim; ++c)
-      {
-        s.u[c].resize(n);
-        for (unsigned int i = 0; i < n; ++i)
-          s.u[c][i] = relevant_u[c][positions[i]];
-      }
+    ForceProfile::Scope scope(profile, ForceProfile::kinematics);
+    const unsigned int  n         = data.n_dofs();
+    const unsigned int  nq        = data.n_points();
+    const auto &        positions = cell_relevant[cell->active_cell_index()];
+    s.u.resize(n);
+    for (unsigned int i = 0; i < n; ++i)
+      for (unsigned int c = 0; c < dim; ++c)
+        s.u[i][c] = relevant_u[c][positions[i]];
     // F at the points; a fold (J <= 0) or a NaN ends the run.
+    const bool axisymmetric = geometry == MechanicsGeometry::axisymmetric;
     s.F.resize(nq);
     s.W.resize(nq);
     for (unsigned int q = 0; q < nq; ++q)
       {
-        dealii::Tensor<2, dim> grad_u;
-        double                 u_r = 0;
+        // Grad u = sum_i u_i (x) Grad N_i, over the point's contiguous gradients.
+        const dealii::Tensor<1, dim> *gradient = data.gradients.at_point(q);
+        dealii::Tensor<2, dim>        grad_u;
         for (unsigned int i = 0; i < n; ++i)
+          for (unsigned int c = 0; c < dim; ++c)
+            for (unsigned int d = 0; d < dim; ++d)
+              grad_u[c][d] += s.u[i][c] * gradient[i][d];
+        double u_r = 0;
+        if (axisymmetric)
           {
-            for (unsigned int c = 0; c < dim; ++c)
-              grad_u[c] += s.u[c][i] * data.gradients(i, q);
-            u_r += s.u[0][i] * data.values(i, q);
+            const double *value = data.values.at_point(q);
+            for (unsigned int i = 0; i < n; ++i)
+              u_r += s.u[i][0] * value[i];
           }
         s.F[q]         = embedded_deformation_gradient<dim>(geometry, grad_u, u_r, data.points[q][0]);
         s.W[q]         = data.JxW[q];
@@ -109,8 +109,11 @@ namespace ember
     if (!totals.failure.empty())
       return false;
     const unsigned int m = geometry == MechanicsGeometry::plane_strain ? 2 : 3;
-    s.F_material         = use_mean_dilatation ? MeanDilatation::modified_gradients(s.F, s.W, m) : s.F;
-    s.h                  = cell->minimum_vertex_distance();
+    if (use_mean_dilatation)
+      MeanDilatation::modified_gradients(s.F, s.W, m, s.F_material);
+    else
+      s.F_material = s.F;
+    s.h = cell_size[cell->active_cell_index()];
     return true;
   }
 
@@ -122,11 +125,10 @@ namespace ember
                                   CellState &           s,
                                   ForceTotals &         totals)
   {
-    const unsigned int nq = data.n_points();
+    ForceProfile::Scope scope(profile, ForceProfile::material_update);
+    const unsigned int  nq = data.n_points();
     s.P.resize(nq);
-    // The cell's current length and fastest wave, for the bulk viscosity.
-    s.stretch    = std::numeric_limits<double>::max();
-    s.wave_speed = 0;
+    s.point_wave_speed.resize(nq);
     for (unsigned int q = 0; q < nq; ++q)
       {
         MechanicsPoint & point = points.at(cell, q);
@@ -146,6 +148,7 @@ namespace ember
             totals.failure = "the stress or wave speed is not finite at the point " + point_to_string(data.points[q]);
             return false;
           }
+        s.point_wave_speed[q]        = response.wave_speed;
         point.stored_energy_density = response.stored_energy;
         point.dissipated_energy_density += response.dissipated_energy;
         if (temperature == nullptr)
@@ -155,26 +158,42 @@ namespace ember
         totals.stored += s.W[q] * response.stored_energy;
         totals.dissipated += s.W[q] * point.dissipated_energy_density;
         totals.plastic = std::max(totals.plastic, response.equivalent_plastic_strain);
+      }
+    if (use_mean_dilatation)
+      MeanDilatation::effective_stresses(
+        s.F, s.F_material, s.W, geometry == MechanicsGeometry::plane_strain ? 2 : 3, s.P);
+    return true;
+  }
 
-        // The current length of the cell in its most compressed in-plane
-        // direction: h0 times the smallest principal stretch.
+  template <int dim>
+  void
+  Mechanics<dim>::limit_stable_step(const ShapeData<dim> &data, CellState &s, ForceTotals &totals) const
+  {
+    ForceProfile::Scope scope(profile, ForceProfile::stable_step);
+    // The current length of the cell in its most compressed in-plane
+    // direction: h0 times the smallest principal stretch; with the cell's
+    // fastest wave it also sets the bulk viscosity.
+    s.stretch    = std::numeric_limits<double>::max();
+    s.wave_speed = 0;
+    for (unsigned int q = 0; q < data.n_points(); ++q)
+      {
         const double stretch   = smallest_principal_stretch<dim>(s.F[q]);
-        const double step_here = s.h * stretch / response.wave_speed;
+        const double step_here = s.h * stretch / s.point_wave_speed[q];
         if (step_here < totals.step)
           {
             totals.step       = step_here;
             totals.step_place = data.points[q];
           }
         s.stretch    = std::min(s.stretch, stretch);
-        s.wave_speed = std::max(s.wave_speed, response.wave_speed);
+        s.wave_speed = std::max(s.wave_speed, s.point_wave_speed[q]);
       }
-    return true;
   }
 
   template <int dim>
   void
   Mechanics<dim>::add_bulk_viscosity(const cell_iterator &cell, const double dt, CellState &s, ForceTotals &totals)
   {
+    ForceProfile::Scope scope(profile, ForceProfile::bulk_viscosity);
     // One viscous pressure for the whole cell, from the rate of its mean
     // volume ratio: sum_q W_q q dJ_q is then q d(sum_q W_q J_q), so the work
     // the viscous stress does is, to first order in the step, the
@@ -222,70 +241,60 @@ namespace ember
 
   template <int dim>
   void
-  Mechanics<dim>::add_internal_force(const ShapeData<dim> &                data,
-                                     const CellState &                     s,
-                                     std::array<std::vector<double>, dim> &f_local) const
+  Mechanics<dim>::add_internal_force(const ShapeData<dim> &data, CellState &s) const
   {
-    const bool axisymmetric = geometry == MechanicsGeometry::axisymmetric;
-    for (unsigned int c = 0; c < dim; ++c)
-      f_local[c].assign(data.n_dofs(), 0.0);
+    ForceProfile::Scope scope(profile, ForceProfile::internal_force);
+    const bool          axisymmetric = geometry == MechanicsGeometry::axisymmetric;
+    const unsigned int  n            = data.n_dofs();
+    s.f.assign(n, dealii::Tensor<1, dim>());
     for (unsigned int q = 0; q < data.n_points(); ++q)
-      for (unsigned int i = 0; i < data.n_dofs(); ++i)
-        {
-          const auto &g = data.test_gradient(i, q);
-          for (unsigned int c = 0; c < dim; ++c)
-            {
-              double sum = 0;
-              for (unsigned int b = 0; b < dim; ++b)
-                sum += s.P[q][c][b] * g[b];
-              if (axisymmetric && c == 0)
-                sum += s.P[q][2][2] * data.values(i, q) / data.points[q][0];
-              f_local[c][i] -= sum * s.W[q];
-            }
-        }
+      {
+        // The in-plane block of P W_q against the point's contiguous test gradients.
+        dealii::Tensor<2, dim> PW;
+        for (unsigned int c = 0; c < dim; ++c)
+          for (unsigned int b = 0; b < dim; ++b)
+            PW[c][b] = s.P[q][c][b] * s.W[q];
+        const dealii::Tensor<1, dim> *gradient = data.test_gradients_at_point(q);
+        for (unsigned int i = 0; i < n; ++i)
+          s.f[i] -= PW * gradient[i];
+        if (axisymmetric)
+          {
+            const double  hoop  = s.P[q][2][2] * s.W[q] / data.points[q][0];
+            const double *value = data.values.at_point(q);
+            for (unsigned int i = 0; i < n; ++i)
+              s.f[i][0] -= hoop * value[i];
+          }
+      }
   }
 
   template <int dim>
   void
-  Mechanics<dim>::add_boundary_forces(const cell_iterator &                 cell,
-                                      const ShapeData<dim> &                data,
-                                      const CellState &                     s,
-                                      std::array<std::vector<double>, dim> &b_local,
-                                      ForceTotals &                         totals) const
+  Mechanics<dim>::add_boundary_forces(const cell_iterator & cell,
+                                      const ShapeData<dim> &data,
+                                      CellState &           s,
+                                      ForceTotals &         totals) const
   {
-    const unsigned int n_faces      = dealii::GeometryInfo<dim>::faces_per_cell;
-    const bool         axisymmetric = geometry == MechanicsGeometry::axisymmetric;
-    const double       kappa        = penalty_factor * reference_modulus / s.h;
-    for (unsigned int c = 0; c < dim; ++c)
-      b_local[c].assign(data.n_dofs(), 0.0);
-    for (unsigned int face = 0; face < n_faces; ++face)
-      {
-        if (!cell->face(face)->at_boundary())
-          continue;
-        const auto id        = cell->face(face)->boundary_id();
-        const bool tracted   = traction_ids.count(id) > 0;
-        const bool contact   = contact_ids.count(id) > 0;
-        const bool penalized = !strong_boundaries && (velocity_ids.count(id) + symmetry_ids.count(id) > 0);
-        if (!tracted && !contact && !penalized)
-          continue;
-        const ShapeData<dim> &          face_data = face_shape(cell, face);
-        const std::vector<unsigned int> local     = face_to_cell_indices(face_data, data);
+    ForceProfile::Scope scope(profile, ForceProfile::boundary_forces);
+    const bool          axisymmetric = geometry == MechanicsGeometry::axisymmetric;
+    const double        kappa        = penalty_factor * reference_modulus / s.h;
+    s.f_boundary.assign(data.n_dofs(), dealii::Tensor<1, dim>());
 
-        // The first Piola traction P N of a penalized boundary comes from the
-        // cell's mean effective stress: exact for homogeneous states, which
-        // is what makes the CRK patch test pass.
-        dealii::Tensor<2, 3> P_mean;
-        if (penalized)
-          {
-            double volume = 0;
-            for (unsigned int q = 0; q < s.P.size(); ++q)
-              {
-                P_mean += s.W[q] * s.P[q];
-                volume += s.W[q];
-              }
-            P_mean /= volume;
-          }
-        const int slot = face_slot[cell->active_cell_index() * n_faces + face];
+    // The first Piola traction P N of a penalized boundary comes from the
+    // cell's mean effective stress: exact for homogeneous states, which is
+    // what makes the CRK patch test pass.
+    dealii::Tensor<2, 3> P_mean;
+    double               volume = 0;
+    for (unsigned int q = 0; q < s.P.size(); ++q)
+      {
+        P_mean += s.W[q] * s.P[q];
+        volume += s.W[q];
+      }
+    P_mean /= volume;
+
+    for (const ForcedFace &forced : forced_faces[cell->active_cell_index()])
+      {
+        const ShapeData<dim> &face_data = face_shape(cell, forced.face);
+        const auto &          local     = forced.cell_local;
         for (unsigned int q = 0; q < face_data.n_points(); ++q)
           {
             const dealii::Point<dim> &X  = face_data.points[q];
@@ -297,35 +306,34 @@ namespace ember
               axisymmetric && X[0] < 0.25 * s.h ? face_data.mesh_JxW[q] * 2 * M_PI * 0.25 * s.h : ds;
             dealii::Tensor<1, dim> u_q;
             for (unsigned int a = 0; a < face_data.n_dofs(); ++a)
-              for (unsigned int c = 0; c < dim; ++c)
-                u_q[c] += face_data.values(a, q) * s.u[c][local[a]];
+              u_q += face_data.values(a, q) * s.u[local[a]];
 
             // t acts with the measure ds, t_penalty with ds_penalty.
             dealii::Tensor<1, dim> t, t_penalty;
-            if (tracted)
+            if (forced.tracted)
               for (unsigned int c = 0; c < dim; ++c)
                 t[c] += traction[c]->value(X);
-            if (contact)
+            if (forced.contact)
               {
                 const double gap = wall.gap(X + u_q);
                 if (gap < 0 || bilateral_wall)
                   t -= kappa * gap * wall.normal;
                 totals.penetration = std::max(totals.penetration, -gap);
               }
-            if (penalized)
+            if (forced.penalized)
               {
                 const auto &           N = face_data.normals[q];
                 dealii::Tensor<1, dim> PN;
                 for (unsigned int c = 0; c < dim; ++c)
                   for (unsigned int b = 0; b < dim; ++b)
                     PN[c] += P_mean[c][b] * N[b];
-                if (velocity_ids.count(id) > 0)
+                if (forced.velocity)
                   {
                     for (unsigned int c = 0; c < dim; ++c)
                       if (prescribed_component[c])
                         {
                           t[c] += PN[c];
-                          t_penalty[c] -= kappa * (u_q[c] - face_displacement[slot][q][c]);
+                          t_penalty[c] -= kappa * (u_q[c] - face_displacement[forced.slot][q][c]);
                         }
                   }
                 else
@@ -334,11 +342,23 @@ namespace ember
                     t_penalty -= kappa * (u_q * N) * N;
                   }
               }
+            const dealii::Tensor<1, dim> measured = t * ds + t_penalty * ds_penalty;
             for (unsigned int a = 0; a < face_data.n_dofs(); ++a)
-              for (unsigned int c = 0; c < dim; ++c)
-                b_local[c][local[a]] += (t[c] * ds + t_penalty[c] * ds_penalty) * face_data.values(a, q);
+              s.f_boundary[local[a]] += measured * face_data.values(a, q);
           }
       }
+  }
+
+  template <int dim>
+  void
+  Mechanics<dim>::scatter(const cell_iterator &                      cell,
+                          const std::vector<dealii::Tensor<1, dim>> &local,
+                          std::array<std::vector<double>, dim> &     relevant) const
+  {
+    const auto &positions = cell_relevant[cell->active_cell_index()];
+    for (unsigned int i = 0; i < local.size(); ++i)
+      for (unsigned int c = 0; c < dim; ++c)
+        relevant[c][positions[i]] += local[i][c];
   }
 
   template <int dim>
@@ -357,8 +377,15 @@ namespace ember
           throw RunError(s.str());
         }
 
+    // The rank's forces on its relevant unknowns, summed over the ranks
+    // into the owners' entries.
+    ForceProfile::Scope scope(profile, ForceProfile::communication);
     for (unsigned int c = 0; c < dim; ++c)
       {
+        internal_force[c] = 0;
+        boundary_force[c] = 0;
+        internal_force[c].add(relevant_indices, relevant_force[c]);
+        boundary_force[c].add(relevant_indices, relevant_boundary_force[c]);
         internal_force[c].compress(dealii::VectorOperation::add);
         boundary_force[c].compress(dealii::VectorOperation::add);
         internal_force[c].extract_subvector_to(owned_indices, f[c]);
@@ -405,11 +432,12 @@ namespace ember
   template bool Mechanics<dim>::update_material(const cell_iterator &, const ShapeData<dim> &, double,         \
                                                 CellState &, ForceTotals &);                                   \
   template void Mechanics<dim>::add_bulk_viscosity(const cell_iterator &, double, CellState &, ForceTotals &);  \
-  template void Mechanics<dim>::add_internal_force(const ShapeData<dim> &, const CellState &,                  \
-                                                   std::array<std::vector<double>, dim> &) const;              \
-  template void Mechanics<dim>::add_boundary_forces(const cell_iterator &, const ShapeData<dim> &,             \
-                                                    const CellState &, std::array<std::vector<double>, dim> &, \
+  template void Mechanics<dim>::limit_stable_step(const ShapeData<dim> &, CellState &, ForceTotals &) const; \
+  template void Mechanics<dim>::add_internal_force(const ShapeData<dim> &, CellState &) const;                 \
+  template void Mechanics<dim>::add_boundary_forces(const cell_iterator &, const ShapeData<dim> &, CellState &, \
                                                     ForceTotals &) const;                                      \
+  template void Mechanics<dim>::scatter(const cell_iterator &, const std::vector<dealii::Tensor<1, dim>> &,    \
+                                        std::array<std::vector<double>, dim> &) const;                         \
   template void Mechanics<dim>::finish_forces(double, const ForceTotals &);
 
   EMBER_INSTANTIATE_FORCES(2)

@@ -1,5 +1,6 @@
 #include <deal.II/base/symmetric_tensor.h>
 
+#include <ember/base/symmetric_eigen.h>
 #include <ember/physics/mechanics/kinematics.h>
 
 #include <cmath>
@@ -44,10 +45,8 @@ namespace ember
       }
     else
       {
-        const auto pairs = dealii::eigenvectors(C, dealii::SymmetricTensorEigenvectorMethod::jacobi);
-        smallest         = pairs[dim - 1].first;
-        for (const auto &pair : pairs)
-          smallest = std::min(smallest, pair.first);
+        // From the invariants: the stable step needs no eigenvectors.
+        smallest = smallest_eigenvalue(C);
       }
     return std::sqrt(std::max(smallest, 0.0));
   }
@@ -57,10 +56,21 @@ namespace ember
   template double
   smallest_principal_stretch<3>(const dealii::Tensor<2, 3> &);
 
-  std::vector<dealii::Tensor<2, 3>>
+  namespace
+  {
+    /** x^(1/m) for m = 2 or 3, without the cost of pow. */
+    double
+    root(const double x, const unsigned int m)
+    {
+      return m == 3 ? std::cbrt(x) : std::sqrt(x);
+    }
+  } // namespace
+
+  void
   MeanDilatation::modified_gradients(const std::vector<dealii::Tensor<2, 3>> &F,
                                      const std::vector<double> &              weights,
-                                     const unsigned int                       m)
+                                     const unsigned int                       m,
+                                     std::vector<dealii::Tensor<2, 3>> &      F_bar)
   {
     double volume = 0, deformed_volume = 0;
     for (unsigned int q = 0; q < F.size(); ++q)
@@ -68,17 +78,16 @@ namespace ember
         volume += weights[q];
         deformed_volume += weights[q] * dealii::determinant(F[q]);
       }
-    const double                      J_bar = deformed_volume / volume;
-    std::vector<dealii::Tensor<2, 3>> F_bar(F.size());
+    const double J_bar = deformed_volume / volume;
+    F_bar.resize(F.size());
     for (unsigned int q = 0; q < F.size(); ++q)
       {
-        const double a = std::pow(J_bar / dealii::determinant(F[q]), 1.0 / m);
+        const double a = root(J_bar / dealii::determinant(F[q]), m);
         F_bar[q]       = F[q];
         for (unsigned int i = 0; i < m; ++i)
           for (unsigned int j = 0; j < m; ++j)
             F_bar[q][i][j] *= a;
       }
-    return F_bar;
   }
 
   void
@@ -109,7 +118,7 @@ namespace ember
     for (unsigned int q = 0; q < n; ++q)
       {
         // Jbar = det Fbar (the scaling leaves det Fbar = a^m J = Jbar).
-        const double               a       = std::pow(dealii::determinant(F_bar[q]) / J[q], 1.0 / m);
+        const double               a       = root(dealii::determinant(F_bar[q]) / J[q], m);
         const dealii::Tensor<2, 3> F_inv_T = dealii::transpose(dealii::invert(F[q]));
         P[q] = a * P[q] + (S * J[q] / weighted_J - s[q]) / m * F_inv_T;
       }

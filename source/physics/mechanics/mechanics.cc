@@ -86,6 +86,13 @@ namespace ember
                         "x",
                         Selection("x|y|z"),
                         "Displacement component compared with Verification/Exact solution.");
+      prm.declare_entry("Profile force loop",
+                        "false",
+                        Bool(),
+                        "Time each part of the force evaluation (kinematics, material update, stable "
+                        "step, bulk viscosity, internal force, boundary forces, communication) and "
+                        "report the seconds in summary.json as results/force_profile; costs two "
+                        "clock reads per cell and part.");
     }
 
     void
@@ -150,9 +157,11 @@ namespace ember
       prm.declare_entry("Impact face boundaries",
                         "",
                         ember::Patterns::boundaries(),
-                        "Boundaries whose largest current distance from the last axis is reported "
-                        "as mushroom_radius, with final_length (extent along the last axis); empty: "
-                        "the contact boundaries. Name the face here when it is held on the wall as a "
+                        "Boundaries whose largest current distance from the impact axis is reported "
+                        "as mushroom_radius, with final_length (the extent along that axis); empty: "
+                        "the contact boundaries. The axis: in 2d the last coordinate axis; in 3d the "
+                        "line along the wall normal (the z axis without a wall) through the "
+                        "reference centroid of these faces. Name the face here when it is held on the wall as a "
                         "symmetry plane instead of touching it by contact.");
       prm.declare_entry("Wall point",
                         "0, 0, 0",
@@ -210,6 +219,7 @@ namespace ember
                       0.0 :
                       context.material.specific_heat("mechanics' adiabatic heating of its points (heat is not enabled)");
     use_mean_dilatation   = scene.get_bool("Mechanics/Mean dilatation");
+    profile.enabled       = scene.get_bool("Mechanics/Profile force loop");
     energy_error_limit    = scene.get_nonnegative_double("Mechanics/Energy error limit");
     minimum_step_fraction = scene.get_nonnegative_double("Mechanics/Minimum step fraction");
     if (minimum_step_fraction >= 1)
@@ -348,6 +358,7 @@ namespace ember
     allocate_state();
     compute_reference_modulus();
     allocate_penalty_faces();
+    find_forced_faces();
     assemble_lumped_mass();
     if (strong_boundaries)
       find_held_unknowns();
@@ -384,15 +395,23 @@ namespace ember
     for (const auto i : basis().locally_relevant_dofs())
       relevant_indices.push_back(i);
     for (unsigned int c = 0; c < dim; ++c)
-      relevant_u[c].assign(relevant_indices.size(), 0.0);
+      {
+        relevant_u[c].assign(relevant_indices.size(), 0.0);
+        relevant_force[c].assign(relevant_indices.size(), 0.0);
+        relevant_boundary_force[c].assign(relevant_indices.size(), 0.0);
+      }
 
     // Where each cell's unknowns sit among the relevant ones: the force loop
     // gathers the displacement from there without touching PETSc.
     cell_relevant.assign(tria.n_active_cells(), {});
+    cell_size.assign(tria.n_active_cells(), 0.0);
     for (const auto &cell : tria.active_cell_iterators())
       if (cell->is_locally_owned())
-        for (const auto i : cell_shape(cell).dof_indices)
-          cell_relevant[cell->active_cell_index()].push_back(basis().locally_relevant_dofs().index_within_set(i));
+        {
+          for (const auto i : cell_shape(cell).dof_indices)
+            cell_relevant[cell->active_cell_index()].push_back(basis().locally_relevant_dofs().index_within_set(i));
+          cell_size[cell->active_cell_index()] = cell->minimum_vertex_distance();
+        }
 
     material_state.reinit(tria, n_q, material->n_state_variables());
     points.reinit(tria, n_q);
@@ -455,6 +474,7 @@ namespace ember
   void
   Mechanics<dim>::communicate_displacement()
   {
+    ForceProfile::Scope scope(profile, ForceProfile::communication);
     for (unsigned int c = 0; c < dim; ++c)
       {
         owned_work_vector[c].set(owned_indices, u[c]);

@@ -64,14 +64,44 @@ namespace ember
   }
 
   template <int dim>
+  std::pair<dealii::Point<dim>, dealii::Tensor<1, dim>>
+  Mechanics<dim>::impact_axis() const
+  {
+    dealii::Point<dim>     origin;
+    dealii::Tensor<1, dim> direction;
+    direction[dim - 1] = 1;
+    if constexpr (dim == 3)
+      {
+        // Along the wall normal, through the impact face's reference centroid.
+        if (!contact_ids.empty())
+          direction = wall.normal / wall.normal.norm();
+        double             area = 0;
+        dealii::Point<dim> moment;
+        for (const auto &cell : context.domain.triangulation().active_cell_iterators())
+          if (cell->is_locally_owned())
+            for (const unsigned int face : cell->face_indices())
+              if (cell->face(face)->at_boundary() && impact_face_ids.count(cell->face(face)->boundary_id()) > 0)
+                {
+                  area += cell->face(face)->measure();
+                  moment += cell->face(face)->measure() * cell->face(face)->center();
+                }
+        const MPI_Comm comm = context.domain.communicator();
+        area                = dealii::Utilities::MPI::sum(area, comm);
+        for (unsigned int d = 0; d < dim; ++d)
+          origin[d] = dealii::Utilities::MPI::sum(moment[d], comm) / area;
+      }
+    return {origin, direction};
+  }
+
+  template <int dim>
   void
   Mechanics<dim>::deformed_extent(double &length, double &impact_radius) const
   {
     const MPI_Comm                comm = context.domain.communicator();
     const dealii::QTrapezoid<dim> vertices;
     ShapeData<dim>                data;
-    const unsigned int            n_faces = dealii::GeometryInfo<dim>::faces_per_cell;
-    const unsigned int            axis    = dim - 1;
+    const unsigned int            n_faces     = dealii::GeometryInfo<dim>::faces_per_cell;
+    const auto [origin, axis]                  = impact_axis();
     double top = -std::numeric_limits<double>::max(), bottom = -top, radius = 0;
     for (const auto &cell : context.domain.triangulation().active_cell_iterators())
       if (cell->is_locally_owned())
@@ -88,19 +118,15 @@ namespace ember
               for (unsigned int i = 0; i < data.n_dofs(); ++i)
                 for (unsigned int c = 0; c < dim; ++c)
                   x[c] += data.values(i, q) * displacement[c](data.dof_indices[i]);
-              top    = std::max(top, x[axis]);
-              bottom = std::min(bottom, x[axis]);
+              const double along = (x - origin) * axis;
+              top                = std::max(top, along);
+              bottom             = std::min(bottom, along);
               const bool impact_face_vertex =
                 std::any_of(on_impact_face.begin(), on_impact_face.end(), [&](const dealii::Point<dim> &p) {
                   return p.distance(data.points[q]) < 1e-10 * cell->diameter();
                 });
               if (impact_face_vertex)
-                {
-                  double r = 0;
-                  for (unsigned int d = 0; d + 1 < dim; ++d)
-                    r += x[d] * x[d];
-                  radius = std::max(radius, std::sqrt(r));
-                }
+                radius = std::max(radius, ((x - origin) - along * axis).norm());
             }
         }
     length        = dealii::Utilities::MPI::max(top, comm) - dealii::Utilities::MPI::min(bottom, comm);
@@ -179,12 +205,20 @@ namespace ember
       }
     if (!contact_ids.empty())
       results["max_contact_penetration"] = max_contact_penetration;
+    if (profile.enabled)
+      {
+        // The slowest rank's time of each part (the others wait for it).
+        JsonValue &seconds = results["force_profile"];
+        for (unsigned int part = 0; part < ForceProfile::n_parts; ++part)
+          seconds[ForceProfile::names[part]] = dealii::Utilities::MPI::max(profile.seconds[part], comm);
+      }
   }
 
 #define EMBER_INSTANTIATE_OUTPUT(dim)                                                                            \
   template void Mechanics<dim>::add_output(dealii::DataOut<dim> &) const;                                        \
   template void Mechanics<dim>::write_particle_output(const std::string &, unsigned int) const;                  \
   template void Mechanics<dim>::deformed_extent(double &, double &) const;                                       \
+  template std::pair<dealii::Point<dim>, dealii::Tensor<1, dim>> Mechanics<dim>::impact_axis() const;             \
   template std::vector<std::pair<std::string, double>> Mechanics<dim>::monitored_values(const Probes<dim> *) const; \
   template void Mechanics<dim>::write_results(JsonValue &) const;
 

@@ -76,11 +76,12 @@ namespace ember
    */
   struct MeanDilatation
   {
-    /** The modified deformation gradients of the points, from F and the weights. */
-    static std::vector<dealii::Tensor<2, 3>>
+    /** The modified deformation gradients @p F_bar of the points, from F and the weights. */
+    static void
     modified_gradients(const std::vector<dealii::Tensor<2, 3>> &F,
                        const std::vector<double> &              weights,
-                       unsigned int                             m);
+                       unsigned int                             m,
+                       std::vector<dealii::Tensor<2, 3>> &      F_bar);
 
     /** Overwrite @p P (holding P(Fbar_q)) with the effective stresses. */
     static void

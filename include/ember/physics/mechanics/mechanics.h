@@ -9,6 +9,7 @@
 #include <ember/discretization/quadrature_point_state.h>
 #include <ember/materials/material_model.h>
 #include <ember/physics/mechanics/energy_account.h>
+#include <ember/physics/mechanics/force_profile.h>
 #include <ember/physics/mechanics/kinematics.h>
 #include <ember/physics/mechanics/point_state.h>
 #include <ember/physics/mechanics/rigid_wall.h>
@@ -102,13 +103,30 @@ namespace ember
     /** The state of one cell during a force evaluation. */
     struct CellState
     {
-      /** Displacement of the cell's unknowns, per component. */
-      std::array<std::vector<double>, dim> u;
+      /** Displacement of each of the cell's unknowns. */
+      std::vector<dealii::Tensor<1, dim>> u;
       /** Deformation gradients, those the material sees (F-bar), stresses and reference weights at the points. */
       std::vector<dealii::Tensor<2, 3>> F, F_material, P;
       std::vector<double>               W;
+      /** The fastest wave the material allows at each point. */
+      std::vector<double> point_wave_speed;
       /** The cell's reference size, smallest principal stretch and fastest wave. */
       double h = 0, stretch = 0, wave_speed = 0;
+      /** Forces on the cell's unknowns: internal, and of its boundary faces. */
+      std::vector<dealii::Tensor<1, dim>> f, f_boundary;
+    };
+
+    /**
+     * A boundary face of an owned cell that carries a force term, found once:
+     * which terms, the penalty slot of a CRK face with a prescribed velocity,
+     * and where the face's unknowns sit among its cell's.
+     */
+    struct ForcedFace
+    {
+      unsigned int              face;
+      bool                      tracted, contact, penalized, velocity;
+      int                       slot;
+      std::vector<unsigned int> cell_local;
     };
 
     /** What a force evaluation adds up over the cells. */
@@ -187,11 +205,19 @@ namespace ember
     mutable dealii::Vector<float>                               cell_plastic_strain;
     /** Force accumulators (owned), kept to avoid re-allocation every sub-step. */
     std::array<dealii::PETScWrappers::MPI::Vector, dim> internal_force, boundary_force;
+    /** The forces of the rank's cells on its relevant unknowns, per component, before the sum over the ranks. */
+    std::array<std::vector<double>, dim> relevant_force, relevant_boundary_force;
     /** The locally relevant unknowns and, per component, the displacement there. */
     std::vector<dealii::types::global_dof_index> relevant_indices;
     std::array<std::vector<double>, dim>         relevant_u;
     /** Positions in relevant_indices of each owned cell's unknowns. */
     std::vector<std::vector<unsigned int>> cell_relevant;
+    /** Each active cell's reference minimum vertex distance (owned cells). */
+    std::vector<double> cell_size;
+    /** The boundary faces with a force term, by active cell index. */
+    std::vector<std::vector<ForcedFace>> forced_faces;
+    /** Where the force loop's time goes (Mechanics/Profile force loop); mutable: a diagnostic, timed in const parts too. */
+    mutable ForceProfile profile;
 
     std::vector<HeldUnknown> held;
     bool                     strong_boundaries;
@@ -239,6 +265,9 @@ namespace ember
     symmetry_axes() const;
     void
     allocate_penalty_faces();
+    /** Fill forced_faces. */
+    void
+    find_forced_faces();
 
     /**
      * Call @p f(g, face data) for every locally owned face with a prescribed
@@ -280,10 +309,13 @@ namespace ember
     /** The cell's displacement, F at its points and the F the material sees; false on a fold. */
     bool
     cell_kinematics(const cell_iterator &cell, const ShapeData<dim> &data, CellState &s, ForceTotals &totals) const;
-    /** The material update at every point of the cell: P, energies, CFL; false on a failure. */
+    /** The material update at every point of the cell: P, energies, wave speeds; false on a failure. */
     bool
     update_material(const cell_iterator &cell, const ShapeData<dim> &data, double dt, CellState &s,
                     ForceTotals &totals);
+    /** The CFL step of each point, h0 times its smallest principal stretch over its wave speed. */
+    void
+    limit_stable_step(const ShapeData<dim> &data, CellState &s, ForceTotals &totals) const;
     /**
      * Add the artificial bulk viscosity of one cell to its points' stresses,
      * book its work as dissipated energy (and, without a temperature field,
@@ -291,24 +323,33 @@ namespace ember
      */
     void
     add_bulk_viscosity(const cell_iterator &cell, double dt, CellState &s, ForceTotals &totals);
-    /** f_int,cI = int P : Grad w_cI (with the hoop term of an axisymmetric radial test function). */
+    /** s.f = -int P : Grad w_cI (with the hoop term of an axisymmetric radial test function). */
     void
-    add_internal_force(const ShapeData<dim> &data, const CellState &s, std::array<std::vector<double>, dim> &f_local) const;
-    /** Tractions, wall contact and penalties of the cell's boundary faces. */
+    add_internal_force(const ShapeData<dim> &data, CellState &s) const;
+    /** s.f_boundary: tractions, wall contact and penalties of the cell's boundary faces. */
     void
-    add_boundary_forces(const cell_iterator &                 cell,
-                        const ShapeData<dim> &                data,
-                        const CellState &                     s,
-                        std::array<std::vector<double>, dim> &b_local,
-                        ForceTotals &                         totals) const;
+    add_boundary_forces(const cell_iterator &cell, const ShapeData<dim> &data, CellState &s, ForceTotals &totals) const;
+    /** Add a cell's forces @p local into the rank's @p relevant ones. */
+    void
+    scatter(const cell_iterator &                      cell,
+            const std::vector<dealii::Tensor<1, dim>> &local,
+            std::array<std::vector<double>, dim> &     relevant) const;
     /** Sum over the ranks, the stable step and its checks. */
     void
     finish_forces(double t, const ForceTotals &totals);
 
     /**
+     * The axis of an impact (a point on it and its unit direction): in 2d the
+     * last coordinate axis (x = 0, the symmetry axis of an axisymmetric
+     * body); in 3d the line along the wall normal (the z axis without a wall)
+     * through the reference centroid of the impact face.
+     */
+    std::pair<dealii::Point<dim>, dealii::Tensor<1, dim>>
+    impact_axis() const;
+    /**
      * From the current positions of the mesh vertices: their extent along the
-     * last axis (@p length) and the largest distance from that axis of a
-     * vertex of the impact face (@p impact_radius).
+     * impact axis (@p length) and the largest distance from it of a vertex of
+     * the impact face (@p impact_radius).
      */
     void
     deformed_extent(double &length, double &impact_radius) const;
