@@ -47,6 +47,15 @@ list(REMOVE_ITEM EMBER_LIBRARY_SOURCES ${CMAKE_SOURCE_DIR}/source/main.cc)
 # A shared library: physics register themselves through static objects, which a
 # static archive would let the linker drop.
 add_library(ember_lib SHARED ${EMBER_LIBRARY_SOURCES})
+# The explicit force loop and the material updates run at every point of every
+# sub-step; deal.II's flags say -O2, these files get -O3 (IEEE arithmetic
+# still: no fast-math).
+set_source_files_properties(
+  ${CMAKE_SOURCE_DIR}/source/physics/mechanics/forces.cc
+  ${CMAKE_SOURCE_DIR}/source/materials/hencky_plasticity.cc
+  ${CMAKE_SOURCE_DIR}/source/materials/j2_plasticity.cc
+  ${CMAKE_SOURCE_DIR}/source/base/symmetric_eigen.cc
+  PROPERTIES COMPILE_OPTIONS "-O3")
 target_include_directories(ember_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_compile_definitions(ember_lib PUBLIC EMBER_VERSION="${EMBER_VERSION}")
 deal_ii_setup_target(ember_lib)

@@ -166,6 +166,9 @@ namespace ember
     owned = cloud->locally_owned();
     relevant.set_size(cloud->size());
     relevant.add_indices(owned);
+    // Collected, then added at once: IndexSet::add_index in the middle of
+    // the set moves its tail, quadratic in the number of particles.
+    std::vector<dealii::types::global_dof_index> reached;
     for (const auto &cell : tria.active_cell_iterators())
       if (cell->is_locally_owned())
         {
@@ -195,9 +198,11 @@ namespace ember
             candidates[c] = cloud->particles_near(dealii::BoundingBox<dim>(corners), tensor_product);
           if (visibility)
             blocking_faces[c] = visibility->faces_near(corners.first, corners.second, cloud->max_support());
-          for (const unsigned int I : candidates[c])
-            relevant.add_index(I);
+          reached.insert(reached.end(), candidates[c].begin(), candidates[c].end());
         }
+    std::sort(reached.begin(), reached.end());
+    reached.erase(std::unique(reached.begin(), reached.end()), reached.end());
+    relevant.add_indices(reached.begin(), reached.end());
     relevant.compress();
   }
 

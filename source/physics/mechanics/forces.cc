@@ -53,7 +53,7 @@ namespace ember
             continue;
           limit_stable_step(data, s, totals);
           add_bulk_viscosity(cell, dt, s, totals);
-          add_internal_force(data, s);
+          add_internal_force(cell, data, s);
           scatter(cell, s.f, relevant_force);
           if (!forced_faces[cell->active_cell_index()].empty())
             {
@@ -83,22 +83,29 @@ namespace ember
     const bool axisymmetric = geometry == MechanicsGeometry::axisymmetric;
     s.F.resize(nq);
     s.W.resize(nq);
+    const PointSupports<dim> &supports = point_supports[cell->active_cell_index()];
     for (unsigned int q = 0; q < nq; ++q)
       {
-        // Grad u = sum_i u_i (x) Grad N_i, over the point's contiguous gradients.
-        const dealii::Tensor<1, dim> *gradient = data.gradients.at_point(q);
-        dealii::Tensor<2, dim>        grad_u;
-        for (unsigned int i = 0; i < n; ++i)
-          for (unsigned int c = 0; c < dim; ++c)
-            for (unsigned int d = 0; d < dim; ++d)
-              grad_u[c][d] += s.u[i][c] * gradient[i][d];
+        // Grad u = sum_i u_i (x) Grad N_i over the unknowns that reach the
+        // point, summed in plain scalars that the compiler keeps in registers.
+        const auto at = supports.at_point(q);
+        double     sum[dim][dim] = {};
+        for (unsigned int k = 0; k < at.size; ++k)
+          {
+            const dealii::Tensor<1, dim> &u = s.u[at.local[k]];
+            const dealii::Tensor<1, dim> &g = at.gradient[k];
+            for (unsigned int c = 0; c < dim; ++c)
+              for (unsigned int d = 0; d < dim; ++d)
+                sum[c][d] += u[c] * g[d];
+          }
+        dealii::Tensor<2, dim> grad_u;
+        for (unsigned int c = 0; c < dim; ++c)
+          for (unsigned int d = 0; d < dim; ++d)
+            grad_u[c][d] = sum[c][d];
         double u_r = 0;
         if (axisymmetric)
-          {
-            const double *value = data.values.at_point(q);
-            for (unsigned int i = 0; i < n; ++i)
-              u_r += s.u[i][0] * value[i];
-          }
+          for (unsigned int k = 0; k < at.size; ++k)
+            u_r += s.u[at.local[k]][0] * at.value[k];
         s.F[q]         = embedded_deformation_gradient<dim>(geometry, grad_u, u_r, data.points[q][0]);
         s.W[q]         = data.JxW[q];
         const double J = dealii::determinant(s.F[q]);
@@ -241,28 +248,28 @@ namespace ember
 
   template <int dim>
   void
-  Mechanics<dim>::add_internal_force(const ShapeData<dim> &data, CellState &s) const
+  Mechanics<dim>::add_internal_force(const cell_iterator &cell, const ShapeData<dim> &data, CellState &s) const
   {
-    ForceProfile::Scope scope(profile, ForceProfile::internal_force);
+    ForceProfile::Scope       scope(profile, ForceProfile::internal_force);
+    const PointSupports<dim> &supports = point_supports[cell->active_cell_index()];
     const bool          axisymmetric = geometry == MechanicsGeometry::axisymmetric;
     const unsigned int  n            = data.n_dofs();
     s.f.assign(n, dealii::Tensor<1, dim>());
     for (unsigned int q = 0; q < data.n_points(); ++q)
       {
-        // The in-plane block of P W_q against the point's contiguous test gradients.
+        // The in-plane block of P W_q against the test gradients that reach the point.
         dealii::Tensor<2, dim> PW;
         for (unsigned int c = 0; c < dim; ++c)
           for (unsigned int b = 0; b < dim; ++b)
             PW[c][b] = s.P[q][c][b] * s.W[q];
-        const dealii::Tensor<1, dim> *gradient = data.test_gradients_at_point(q);
-        for (unsigned int i = 0; i < n; ++i)
-          s.f[i] -= PW * gradient[i];
+        const auto at = supports.at_point(q);
+        for (unsigned int k = 0; k < at.size; ++k)
+          s.f[at.local[k]] -= PW * at.test_gradient[k];
         if (axisymmetric)
           {
-            const double  hoop  = s.P[q][2][2] * s.W[q] / data.points[q][0];
-            const double *value = data.values.at_point(q);
-            for (unsigned int i = 0; i < n; ++i)
-              s.f[i][0] -= hoop * value[i];
+            const double hoop = s.P[q][2][2] * s.W[q] / data.points[q][0];
+            for (unsigned int k = 0; k < at.size; ++k)
+              s.f[at.local[k]][0] -= hoop * at.value[k];
           }
       }
   }
@@ -433,7 +440,7 @@ namespace ember
                                                 CellState &, ForceTotals &);                                   \
   template void Mechanics<dim>::add_bulk_viscosity(const cell_iterator &, double, CellState &, ForceTotals &);  \
   template void Mechanics<dim>::limit_stable_step(const ShapeData<dim> &, CellState &, ForceTotals &) const; \
-  template void Mechanics<dim>::add_internal_force(const ShapeData<dim> &, CellState &) const;                 \
+  template void Mechanics<dim>::add_internal_force(const cell_iterator &, const ShapeData<dim> &, CellState &) const;                 \
   template void Mechanics<dim>::add_boundary_forces(const cell_iterator &, const ShapeData<dim> &, CellState &, \
                                                     ForceTotals &) const;                                      \
   template void Mechanics<dim>::scatter(const cell_iterator &, const std::vector<dealii::Tensor<1, dim>> &,    \

@@ -366,6 +366,31 @@ namespace ember
     context.log << "  mechanics: " << geometry_name(geometry) << ", material " << material->name()
                 << (use_mean_dilatation ? ", mean dilatation" : "")
                 << (strong_boundaries ? ", strong" : ", penalty") << " boundary conditions" << std::endl;
+    if (!basis().interpolates())
+      log_support_sizes();
+  }
+
+  template <int dim>
+  void
+  Mechanics<dim>::log_support_sizes() const
+  {
+    // What the force loop sums over: unknowns reaching a point, against the
+    // cell's whole list (which the dense shape tables would have summed over).
+    double entries = 0, dense = 0, n_points = 0;
+    for (const auto &cell : context.domain.triangulation().active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          const auto &supports = point_supports[cell->active_cell_index()];
+          entries += supports.n_entries();
+          dense += supports.n_entries() / supports.fill_fraction();
+          n_points += cell_shape(cell).n_points();
+        }
+    const MPI_Comm comm = context.domain.communicator();
+    entries             = dealii::Utilities::MPI::sum(entries, comm);
+    dense               = dealii::Utilities::MPI::sum(dense, comm);
+    n_points            = dealii::Utilities::MPI::sum(n_points, comm);
+    context.log << "  mechanics: " << std::lround(entries / n_points) << " unknowns reach a point on average, of "
+                << std::lround(dense / n_points) << " on its cell" << std::endl;
   }
 
   template <int dim>
@@ -405,12 +430,14 @@ namespace ember
     // gathers the displacement from there without touching PETSc.
     cell_relevant.assign(tria.n_active_cells(), {});
     cell_size.assign(tria.n_active_cells(), 0.0);
+    point_supports.assign(tria.n_active_cells(), {});
     for (const auto &cell : tria.active_cell_iterators())
       if (cell->is_locally_owned())
         {
           for (const auto i : cell_shape(cell).dof_indices)
             cell_relevant[cell->active_cell_index()].push_back(basis().locally_relevant_dofs().index_within_set(i));
           cell_size[cell->active_cell_index()] = cell->minimum_vertex_distance();
+          point_supports[cell->active_cell_index()].reinit(cell_shape(cell));
         }
 
     material_state.reinit(tria, n_q, material->n_state_variables());

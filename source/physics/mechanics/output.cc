@@ -89,8 +89,48 @@ namespace ember
         area                = dealii::Utilities::MPI::sum(area, comm);
         for (unsigned int d = 0; d < dim; ++d)
           origin[d] = dealii::Utilities::MPI::sum(moment[d], comm) / area;
+        // A part of a body cut by symmetry planes (a half or quarter bar) has
+        // its axis where the planes along the impact direction meet, not
+        // through the part's own centroid.
+        for (const auto id : symmetry_ids)
+          {
+            const auto [point, normal] = boundary_plane(id);
+            if (std::abs(normal * direction) < 1e-6)
+              origin -= ((origin - point) * normal) * normal;
+          }
       }
     return {origin, direction};
+  }
+
+  template <int dim>
+  std::pair<dealii::Point<dim>, dealii::Tensor<1, dim>>
+  Mechanics<dim>::boundary_plane(const dealii::types::boundary_id id) const
+  {
+    // Area-weighted centroid and mean unit normal of the boundary's faces.
+    double                 area = 0;
+    dealii::Tensor<1, dim> moment, normal;
+    for (const auto &cell : context.domain.triangulation().active_cell_iterators())
+      if (cell->is_locally_owned())
+        for (const unsigned int face : cell->face_indices())
+          if (cell->face(face)->at_boundary() && cell->face(face)->boundary_id() == id)
+            {
+              const ShapeData<dim> &data = face_shape(cell, face);
+              for (unsigned int q = 0; q < data.n_points(); ++q)
+                {
+                  area += data.mesh_JxW[q];
+                  moment += data.mesh_JxW[q] * data.points[q];
+                  normal += data.mesh_JxW[q] * data.normals[q];
+                }
+            }
+    const MPI_Comm comm = context.domain.communicator();
+    area                = dealii::Utilities::MPI::sum(area, comm);
+    dealii::Point<dim> centroid;
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        centroid[d] = dealii::Utilities::MPI::sum(moment[d], comm) / area;
+        normal[d]   = dealii::Utilities::MPI::sum(normal[d], comm);
+      }
+    return {centroid, normal / normal.norm()};
   }
 
   template <int dim>
@@ -219,6 +259,8 @@ namespace ember
   template void Mechanics<dim>::write_particle_output(const std::string &, unsigned int) const;                  \
   template void Mechanics<dim>::deformed_extent(double &, double &) const;                                       \
   template std::pair<dealii::Point<dim>, dealii::Tensor<1, dim>> Mechanics<dim>::impact_axis() const;             \
+  template std::pair<dealii::Point<dim>, dealii::Tensor<1, dim>> Mechanics<dim>::boundary_plane(                 \
+    dealii::types::boundary_id) const;                                                                            \
   template std::vector<std::pair<std::string, double>> Mechanics<dim>::monitored_values(const Probes<dim> *) const; \
   template void Mechanics<dim>::write_results(JsonValue &) const;
 

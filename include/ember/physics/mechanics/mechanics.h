@@ -5,6 +5,7 @@
 #include <deal.II/lac/vector.h>
 
 #include <ember/discretization/basis.h>
+#include <ember/discretization/point_supports.h>
 #include <ember/discretization/quadrature_point_data.h>
 #include <ember/discretization/quadrature_point_state.h>
 #include <ember/materials/material_model.h>
@@ -214,6 +215,8 @@ namespace ember
     std::vector<std::vector<unsigned int>> cell_relevant;
     /** Each active cell's reference minimum vertex distance (owned cells). */
     std::vector<double> cell_size;
+    /** Each owned cell's shape data point by point, without the unknowns that do not reach a point. */
+    std::vector<PointSupports<dim>> point_supports;
     /** The boundary faces with a force term, by active cell index. */
     std::vector<std::vector<ForcedFace>> forced_faces;
     /** Where the force loop's time goes (Mechanics/Profile force loop); mutable: a diagnostic, timed in const parts too. */
@@ -254,6 +257,9 @@ namespace ember
     read_boundary_conditions();
     void
     allocate_state();
+    /** Log how many unknowns reach a point on average (a meshfree basis' support size). */
+    void
+    log_support_sizes() const;
     void
     compute_reference_modulus();
     void
@@ -325,7 +331,7 @@ namespace ember
     add_bulk_viscosity(const cell_iterator &cell, double dt, CellState &s, ForceTotals &totals);
     /** s.f = -int P : Grad w_cI (with the hoop term of an axisymmetric radial test function). */
     void
-    add_internal_force(const ShapeData<dim> &data, CellState &s) const;
+    add_internal_force(const cell_iterator &cell, const ShapeData<dim> &data, CellState &s) const;
     /** s.f_boundary: tractions, wall contact and penalties of the cell's boundary faces. */
     void
     add_boundary_forces(const cell_iterator &cell, const ShapeData<dim> &data, CellState &s, ForceTotals &totals) const;
@@ -342,10 +348,14 @@ namespace ember
      * The axis of an impact (a point on it and its unit direction): in 2d the
      * last coordinate axis (x = 0, the symmetry axis of an axisymmetric
      * body); in 3d the line along the wall normal (the z axis without a wall)
-     * through the reference centroid of the impact face.
+     * through the reference centroid of the impact face, moved onto every
+     * symmetry plane along that normal (the axis of a half or quarter bar).
      */
     std::pair<dealii::Point<dim>, dealii::Tensor<1, dim>>
     impact_axis() const;
+    /** Centroid and mean unit outward normal of boundary @p id (a plane, for symmetry). */
+    std::pair<dealii::Point<dim>, dealii::Tensor<1, dim>>
+    boundary_plane(dealii::types::boundary_id id) const;
     /**
      * From the current positions of the mesh vertices: their extent along the
      * impact axis (@p length) and the largest distance from it of a vertex of
