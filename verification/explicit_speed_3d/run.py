@@ -6,9 +6,9 @@
 - the well-shaped quarter bar (prm/taylor_bar_copper_3d_quarter.prm, 8 cells across
   the radius, 5002 nodes), first --quarter-end-time seconds, on 1 and 2 ranks;
 
-for FE Q1 (8 Gauss points a cell), CRK linear with 27 Gauss points a cell (the
-default) and CRK linear with 8 points a cell and variationally consistent
-integration (VCI). Reported: the cost per node- or particle-step (stepping time x
+for FE Q1 (8 Gauss points a cell), FE Q1 at one point a cell with hourglass
+control, CRK linear with 27 Gauss points a cell (the default) and CRK linear with
+8 points a cell and variationally consistent integration (VCI). Reported: the cost per node- or particle-step (stepping time x
 ranks / (nodes x CFL sub-steps)) against the goals (FE 1.5 us, CRK 3.7 us, the
 SPHinXsys figure of issue 17), the force loop's time per part (Mechanics/Profile
 force loop, a second run), and the finite-strain patch test of each integration.
@@ -25,14 +25,24 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 BAR = os.path.join(ROOT, "prm", "taylor_bar_copper_3d.prm")
 QUARTER = os.path.join(ROOT, "prm", "taylor_bar_copper_3d_quarter.prm")
-PATCH = os.path.join(ROOT, "tests", "mechanics", "patch_fe_3d.prm")
+PATCH = os.path.join(ROOT, "tests", "mechanics", "patch_fe_3d_distorted.prm")
 
 GOAL_US = {"fe": 1.5, "crk": 3.7}
+# Measured before this work, not re-run by this script (the scene format has changed since).
+BEFORE = """Before (f1d026c, the issue's bar to 10 us, one core): FE 684 sub-steps, forces 4.15 s = 7.6 us a
+node-step (the issue measured 9.5 us including the rest of the step); CRK Gauss 27 673 sub-steps, 78-86 s =
+145 us a particle-step (the issue: 95 us); CRK 8 points 30 us (the issue). Where the time went (perf, share of
+the force loop's samples): FE: eigen-solves 64% (deal.II's Jacobi: 36% in the Hencky trial, 32% for the stable
+step's smallest stretch), the rest of the material update 10%, kinematics and internal force 11%, F-bar 5%,
+bulk viscosity 1%, assembly into PETSc 1.4%, the cell size recomputed every step 1.5%. CRK Gauss 27: kinematics
+68%, internal force 16%, material update 12% (eigen-solve 10%); setup: 15% of the run in a quadratic IndexSet
+insertion."""
 SPHINXSYS_US = 3.7  # SPHinXsys test_3d_taylor_bar, 4,076 particles, one core (issue 17)
 PARTS = ["kinematics", "material_update", "stable_step", "bulk_viscosity", "internal_force",
          "boundary_forces", "communication"]
 METHODS = {
     "fe": ["Discretization/Method=fe"],
+    "fe one point": ["Discretization/Method=fe", "Discretization/Quadrature points=1"],
     "crk gauss 27": ["Discretization/Method=crk"],
     "crk vci 8": ["Discretization/Method=crk", "Discretization/Quadrature points=2",
                   "Discretization/CRK/Integration=vci"],
@@ -66,7 +76,7 @@ def timed_run(args, case, scene, method, end_time, ranks):
     row = {"case": case, "method": method, "ranks": ranks, "nodes": nodes, "steps": steps,
            "end_time": end_time, "stepping": stepping, "forces": summary["timers"]["mechanics: forces"],
            "us": 1e6 * stepping * ranks / (nodes * steps),
-           "points_a_cell": int(re.search(r"(\d+) quadrature points a cell|(\d+) points a cell", log).group(0).split()[0]),
+           "points_a_cell": int(re.search(r"(\d+) (quadrature )?points a cell", log).group(1)),
            "unknowns_a_point": int(reach.group(1)) if reach else 8,
            "final_length": results.get("final_length")}
     if ranks == 1:
@@ -97,7 +107,7 @@ def write_results(args, rows, patches):
         lines.append(f"| {r['case']} | {r['method']} | {r['points_a_cell']} | {r['unknowns_a_point']} | {r['nodes']} "
                      f"| {r['ranks']} | {r['steps']} | {r['stepping']:.2f} | {r['us']:.2f} | {goal} "
                      f"| {r['us'] / SPHINXSYS_US:.2f} |")
-    lines += ["", "2 ranks against 1 (stepping time):", "", "| case | method | speed-up |", "|---|---|---|"]
+    lines += ["", BEFORE.replace("\n", " "), "", "2 ranks against 1 (stepping time):", "", "| case | method | speed-up |", "|---|---|---|"]
     for two in [r for r in rows if r["ranks"] == 2]:
         one = next(r for r in ranks_one if r["case"] == two["case"] and r["method"] == two["method"])
         lines.append(f"| {two['case']} | {two['method']} | {one['stepping'] / two['stepping']:.2f} |")
@@ -111,9 +121,10 @@ def write_results(args, rows, patches):
         parts = [r["parts"][p] * scale for p in PARTS]
         lines.append(f"| {r['case']} | {r['method']} | " + " | ".join(f"{x:.2f}" for x in parts) +
                      f" | {sum(parts):.2f} | {r['profiled_forces'] * scale:.2f} |")
-    lines += ["", "Finite-strain patch test (tests/mechanics/patch_fe_3d.prm, u = t L X on 125 particles, "
-              "L2 error of u at the end; the quick tests patch_fe_3d, patch_crk_3d (VCI 27 points) and "
-              "patch_crk_3d_vci_8_points hold the passing ones):", "",
+    lines += ["", "Finite-strain patch test on a distorted mesh (tests/mechanics/patch_fe_3d_distorted.prm: 27 "
+              "general trilinear hexahedra, 64 nodes or particles, u = t L X, |F - I| ~ 0.3; L2 error of u at the "
+              "end; quick tests hold the passing ones: patch_fe_3d_distorted, patch_fe_3d_one_point_distorted, "
+              "patch_crk_3d, patch_crk_3d_vci_8_points):", "",
               "| integration | L2 error |", "|---|---|"]
     lines += [f"| {method} | {error:.2e} |" for method, error in patches.items()]
     open(os.path.join(HERE, "results.md"), "w").write("\n".join(lines) + "\n")
@@ -130,13 +141,14 @@ def main():
     args.ember = os.path.join(args.build, "ember")
 
     rows = []
-    for method in ("fe", "crk gauss 27", "crk vci 8"):
+    timed = ("fe", "fe one point", "crk gauss 27", "crk vci 8")
+    for method in timed:
         rows.append(timed_run(args, "cylinder 801", BAR, method, args.end_time, 1))
-    for method in ("fe", "crk gauss 27", "crk vci 8"):
+    for method in timed:
         rows.append(timed_run(args, "quarter 5002", QUARTER, method, args.quarter_end_time, 1))
-    for method in ("fe", "crk vci 8"):
+    for method in ("fe", "fe one point", "crk vci 8"):
         rows.append(timed_run(args, "quarter 5002", QUARTER, method, args.quarter_end_time, 2))
-    patches = {method: patch_error(args, method) for method in ("fe", "crk gauss 27", "crk vci 8", "crk gauss 8")}
+    patches = {method: patch_error(args, method) for method in METHODS}
     write_results(args, rows, patches)
     print(open(os.path.join(HERE, "results.md")).read())
     return 0

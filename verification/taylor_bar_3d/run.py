@@ -27,10 +27,13 @@ RADIUS_RANGE = (7.0e-3, 7.2e-3)
 # SPHinXsys test_3d_taylor_bar on this machine class (issue 17): 5 particles across the radius.
 SPHINXSYS = "SPHinXsys (5 particles across the radius): 21.84 mm, 6.29 mm; it fails at 8 and 10"
 
-# The CRK integration choices: name -> scene settings.
-CRK_VARIANTS = {
-    "gauss27": [],
-    "vci8": ["Discretization/Quadrature points=2", "Discretization/CRK/Integration=vci"],
+# The discretizations: name -> scene settings.
+METHODS = {
+    "fe": ["Discretization/Method=fe"],
+    "fe one point": ["Discretization/Method=fe", "Discretization/Quadrature points=1"],
+    "crk gauss 27": ["Discretization/Method=crk"],
+    "crk vci 8": ["Discretization/Method=crk", "Discretization/Quadrature points=2",
+                  "Discretization/CRK/Integration=vci"],
 }
 
 
@@ -46,15 +49,12 @@ def mesh_script(work, across):
 
 
 def run(args, method, across, ranks, end_time):
-    variant = method if method == "fe" else f"crk {args.crk}"
-    out = os.path.join(args.work, f"{variant.replace(' ', '_')}_n{across}_np{ranks}_t{end_time}")
+    out = os.path.join(args.work, f"{method.replace(' ', '_')}_n{across}_np{ranks}_t{end_time}")
     command = [os.environ.get("EMBER", os.path.join(args.build, "ember")), SCENE, "--output-dir", out,
                "--set", f"Geometry/Mesh file={mesh_script(args.work, across)}",
-               "--set", f"Time/End time={end_time}",
-               "--set", f"Discretization/Method={'fe' if method == 'fe' else 'crk'}"]
-    if method == "crk":
-        for setting in CRK_VARIANTS[args.crk]:
-            command += ["--set", setting]
+               "--set", f"Time/End time={end_time}"]
+    for setting in METHODS[method]:
+        command += ["--set", setting]
     if ranks > 1:
         command = ["mpirun", "-np", str(ranks)] + command
     env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
@@ -68,7 +68,7 @@ def run(args, method, across, ranks, end_time):
     steps = results.get("mechanics_substeps")
     stepping = timers.get("mechanics: time stepping")
     return {
-        "method": variant, "across": across, "ranks": ranks, "end_time": end_time, "nodes": nodes,
+        "method": method, "across": across, "ranks": ranks, "end_time": end_time, "nodes": nodes,
         "status": summary.get("status", "none") if done.returncode == 0 else "failed",
         "message": summary.get("message", done.stderr.strip()[-300:]),
         "final_length": results.get("final_length"), "mushroom_radius": results.get("mushroom_radius"),
@@ -129,9 +129,9 @@ def write_tables(rows):
 def main():
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--build", default=os.path.join(ROOT, "build"))
-    parser.add_argument("--methods", default="fe,crk")
+    parser.add_argument("--methods", default="fe,fe one point,crk vci 8",
+                        help="comma-separated, of: " + ", ".join(METHODS))
     parser.add_argument("--resolutions", default="6,10,16", help="cells across the radius (even)")
-    parser.add_argument("--crk", default="vci8", choices=sorted(CRK_VARIANTS))
     parser.add_argument("--end-time", type=float, default=80e-6)
     parser.add_argument("--speedup-time", type=float, default=5e-6,
                         help="run window of the 1- and 2-rank comparison at the finest resolution (0: none)")
@@ -153,13 +153,15 @@ def main():
 
     if args.tabulate:
         for line in (line for log in args.tabulate for line in open(log) if line.startswith("{")):
-            keep(json.loads(line))
+            row = json.loads(line)
+            row["method"] = {"crk vci8": "crk vci 8"}.get(row["method"], row["method"])  # the first runs' name
+            keep(row)
         return 0
 
     methods = args.methods.split(",")
     for method in methods:
-        if method not in ("fe", "crk"):
-            parser.error(f"unknown method '{method}' (fe or crk)")
+        if method not in METHODS:
+            parser.error(f"unknown method '{method}' (one of: {', '.join(METHODS)})")
     for method in methods:
         for across in resolutions:
             keep(run(args, method, across, 1, args.end_time))

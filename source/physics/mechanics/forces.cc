@@ -54,6 +54,11 @@ namespace ember
           limit_stable_step(data, s, totals);
           add_bulk_viscosity(cell, dt, s, totals);
           add_internal_force(cell, data, s);
+          if (hourglass)
+            {
+              ForceProfile::Scope scope(profile, ForceProfile::internal_force);
+              totals.stored += hourglass->add_forces(cell->active_cell_index(), s.u, s.f);
+            }
           scatter(cell, s.f, relevant_force);
           if (!forced_faces[cell->active_cell_index()].empty())
             {

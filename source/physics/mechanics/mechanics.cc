@@ -40,6 +40,15 @@ namespace ember
                         "beta in the penalty stiffness beta rho0 c0^2 / h of wall contact and of "
                         "boundary conditions imposed by penalty; the sub-step shrinks by "
                         "sqrt(1 + beta / 2) when penalties are in play.");
+      prm.declare_entry("Hourglass stiffness",
+                        "0.005",
+                        ember::Patterns::Positive(),
+                        "kappa of the hourglass control (Flanagan-Belytschko stiffness form, "
+                        "k = kappa (K + 4/3 G) V sum |Grad N|^2 / n_vertices) that FE with one point "
+                        "a cell (Discretization/Quadrature points = 1) needs against its zero-energy "
+                        "modes; unused by other discretizations. The elastic stiffness resists plastic "
+                        "flow too: on the 3d copper Taylor bar 0.05 shortens the mushroom radius by 19%, "
+                        "0.005 by 4% (doc/mechanics.md).");
       prm.declare_entry("Temperature",
                         "293",
                         ember::Patterns::Positive(),
@@ -210,6 +219,7 @@ namespace ember
                                                MechanicsGeometry::plane_strain;
     cfl_safety = scene.get_positive_double("Mechanics/CFL safety factor");
     penalty_factor        = scene.get_positive_double("Mechanics/Penalty factor");
+    hourglass_stiffness   = scene.get_positive_double("Mechanics/Hourglass stiffness");
     viscosity_quadratic   = scene.get_nonnegative_double("Mechanics/Bulk viscosity quadratic");
     viscosity_linear      = scene.get_nonnegative_double("Mechanics/Bulk viscosity linear");
     initial_temperature   = scene.get_positive_double("Mechanics/Temperature");
@@ -357,6 +367,7 @@ namespace ember
 
     allocate_state();
     compute_reference_modulus();
+    setup_hourglass_control();
     allocate_penalty_faces();
     find_forced_faces();
     assemble_lumped_mass();
@@ -460,6 +471,36 @@ namespace ember
     reference_modulus        = material->density() * r.wave_speed * r.wave_speed;
     if (!(reference_modulus > 0) || !std::isfinite(reference_modulus))
       context.scene.fail("Material/Model", "the material reports no positive wave speed at rest");
+  }
+
+  template <int dim>
+  void
+  Mechanics<dim>::setup_hourglass_control()
+  {
+    // A Q1 cell integrated at its centre alone cannot see its bilinear
+    // (hourglass) displacement patterns; they need a stiffness of their own.
+    const bool one_point = basis().interpolates() && basis().cell_quadrature().size() == 1;
+    if (!one_point)
+      return;
+    if (geometry == MechanicsGeometry::axisymmetric)
+      context.scene.fail("Discretization/Quadrature points",
+                         "one point a cell (reduced integration with hourglass control) is for plane strain "
+                         "and 3d; an axisymmetric body needs 2 or more");
+    hourglass = std::make_unique<HourglassControl<dim>>();
+    const auto &tria = context.domain.triangulation();
+    hourglass->reinit(tria.n_active_cells());
+    for (const auto &cell : tria.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          std::array<dealii::Point<dim>, HourglassControl<dim>::n_vertices> vertices;
+          for (unsigned int v = 0; v < vertices.size(); ++v)
+            vertices[v] = cell->vertex(v);
+          const ShapeData<dim> &data = cell_shape(cell);
+          hourglass->set_cell(cell->active_cell_index(), vertices, data.gradients.at_point(0), data.mesh_JxW[0],
+                              reference_modulus, hourglass_stiffness);
+        }
+    context.log << "  mechanics: one point a cell, Flanagan-Belytschko hourglass stiffness " << hourglass_stiffness
+                << std::endl;
   }
 
   template <int dim>

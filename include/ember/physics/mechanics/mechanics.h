@@ -11,6 +11,7 @@
 #include <ember/materials/material_model.h>
 #include <ember/physics/mechanics/energy_account.h>
 #include <ember/physics/mechanics/force_profile.h>
+#include <ember/physics/mechanics/hourglass.h>
 #include <ember/physics/mechanics/kinematics.h>
 #include <ember/physics/mechanics/point_state.h>
 #include <ember/physics/mechanics/rigid_wall.h>
@@ -157,6 +158,9 @@ namespace ember
     MechanicsGeometry              geometry;
     double                         cfl_safety;
     double                         penalty_factor;
+    double                         hourglass_stiffness;
+    /** The hourglass control of FE cells integrated at one point; null otherwise. */
+    std::unique_ptr<HourglassControl<dim>> hourglass;
     /** Coefficients C2 (quadratic) and C1 (linear) of the artificial bulk viscosity. */
     double viscosity_quadratic;
     double viscosity_linear;
@@ -262,6 +266,9 @@ namespace ember
     log_support_sizes() const;
     void
     compute_reference_modulus();
+    /** Build the hourglass control if FE cells are integrated at one point. */
+    void
+    setup_hourglass_control();
     void
     assemble_lumped_mass();
     void
