@@ -41,14 +41,14 @@ namespace ember
                         "boundary conditions imposed by penalty; the sub-step shrinks by "
                         "sqrt(1 + beta / 2) when penalties are in play.");
       prm.declare_entry("Hourglass stiffness",
-                        "0.005",
+                        "0.001",
                         ember::Patterns::Positive(),
                         "kappa of the hourglass control (Flanagan-Belytschko stiffness form, "
                         "k = kappa (K + 4/3 G) V sum |Grad N|^2 / n_vertices) that FE with one point "
                         "a cell (Discretization/Quadrature points = 1) needs against its zero-energy "
                         "modes; unused by other discretizations. The elastic stiffness resists plastic "
                         "flow too: on the 3d copper Taylor bar 0.05 shortens the mushroom radius by 19%, "
-                        "0.005 by 4% (doc/mechanics.md).");
+                        "0.005 by 4%, 0.001 by 1% (doc/mechanics.md).");
       prm.declare_entry("Temperature",
                         "293",
                         ember::Patterns::Positive(),
