@@ -46,6 +46,9 @@ METHODS = {
     "crk gauss 27": ["Discretization/Method=crk"],
     "crk vci 8": ["Discretization/Method=crk", "Discretization/Quadrature points=2",
                   "Discretization/CRK/Integration=vci"],
+    # One point a cell: passes the patch test; no stabilization against spurious modes (issue 13).
+    "crk vci 1": ["Discretization/Method=crk", "Discretization/Quadrature points=1",
+                  "Discretization/CRK/Integration=vci"],
     # Not timed: shows that 8 Gauss points without VCI fail the patch test.
     "crk gauss 8": ["Discretization/Method=crk", "Discretization/Quadrature points=2"],
 }
@@ -141,12 +144,12 @@ def main():
     args.ember = os.path.join(args.build, "ember")
 
     rows = []
-    timed = ("fe", "fe one point", "crk gauss 27", "crk vci 8")
+    timed = ("fe", "fe one point", "crk gauss 27", "crk vci 8", "crk vci 1")
     for method in timed:
         rows.append(timed_run(args, "cylinder 801", BAR, method, args.end_time, 1))
     for method in timed:
         rows.append(timed_run(args, "quarter 5002", QUARTER, method, args.quarter_end_time, 1))
-    for method in ("fe", "fe one point", "crk vci 8"):
+    for method in ("fe", "fe one point", "crk vci 8", "crk vci 1"):
         rows.append(timed_run(args, "quarter 5002", QUARTER, method, args.quarter_end_time, 2))
     patches = {method: patch_error(args, method) for method in METHODS}
     write_results(args, rows, patches)

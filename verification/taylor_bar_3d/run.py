@@ -34,6 +34,9 @@ METHODS = {
     "crk gauss 27": ["Discretization/Method=crk"],
     "crk vci 8": ["Discretization/Method=crk", "Discretization/Quadrature points=2",
                   "Discretization/CRK/Integration=vci"],
+    # One point a cell: VCI passes the patch test, but nothing stabilizes it (issue 13).
+    "crk vci 1": ["Discretization/Method=crk", "Discretization/Quadrature points=1",
+                  "Discretization/CRK/Integration=vci"],
 }
 
 
@@ -135,6 +138,8 @@ def main():
     parser.add_argument("--end-time", type=float, default=80e-6)
     parser.add_argument("--speedup-time", type=float, default=5e-6,
                         help="run window of the 1- and 2-rank comparison at the finest resolution (0: none)")
+    parser.add_argument("--speedup-only", action="store_true",
+                        help="only the 1- and 2-rank comparison (at the largest of --resolutions)")
     parser.add_argument("--work", default="/tmp/ember_taylor_bar_3d")
     parser.add_argument("--tabulate", metavar="LOG", nargs="+",
                         help="only add the JSON lines that runs printed (e.g. invocations side by side) "
@@ -163,7 +168,7 @@ def main():
         if method not in METHODS:
             parser.error(f"unknown method '{method}' (one of: {', '.join(METHODS)})")
     for method in methods:
-        for across in resolutions:
+        for across in resolutions if not args.speedup_only else []:
             keep(run(args, method, across, 1, args.end_time))
         if args.speedup_time > 0:
             for ranks in (1, 2):

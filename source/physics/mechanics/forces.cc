@@ -256,9 +256,9 @@ namespace ember
   Mechanics<dim>::add_internal_force(const cell_iterator &cell, const ShapeData<dim> &data, CellState &s) const
   {
     ForceProfile::Scope       scope(profile, ForceProfile::internal_force);
-    const PointSupports<dim> &supports = point_supports[cell->active_cell_index()];
-    const bool          axisymmetric = geometry == MechanicsGeometry::axisymmetric;
-    const unsigned int  n            = data.n_dofs();
+    const PointSupports<dim> &supports     = point_supports[cell->active_cell_index()];
+    const bool                axisymmetric = geometry == MechanicsGeometry::axisymmetric;
+    const unsigned int        n            = data.n_dofs();
     s.f.assign(n, dealii::Tensor<1, dim>());
     for (unsigned int q = 0; q < data.n_points(); ++q)
       {
@@ -445,7 +445,8 @@ namespace ember
                                                 CellState &, ForceTotals &);                                   \
   template void Mechanics<dim>::add_bulk_viscosity(const cell_iterator &, double, CellState &, ForceTotals &);  \
   template void Mechanics<dim>::limit_stable_step(const ShapeData<dim> &, CellState &, ForceTotals &) const; \
-  template void Mechanics<dim>::add_internal_force(const cell_iterator &, const ShapeData<dim> &, CellState &) const;                 \
+  template void Mechanics<dim>::add_internal_force(const cell_iterator &, const ShapeData<dim> &, CellState &) \
+    const;                                                                                                    \
   template void Mechanics<dim>::add_boundary_forces(const cell_iterator &, const ShapeData<dim> &, CellState &, \
                                                     ForceTotals &) const;                                      \
   template void Mechanics<dim>::scatter(const cell_iterator &, const std::vector<dealii::Tensor<1, dim>> &,    \
