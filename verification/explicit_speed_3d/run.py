@@ -97,16 +97,16 @@ def patch_error(args, method):
     return float(line[4])
 
 
-def write_results(args, rows, patches):
+def write_results(rows, patches, measured):
     ranks_one = [r for r in rows if r["ranks"] == 1]
-    lines = [f"# 3d explicit speed, copper Taylor bar (measured {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, "
+    lines = [f"# 3d explicit speed, copper Taylor bar (measured {measured}, "
              f"{os.cpu_count()} cores, one invocation of run.py)", "",
              "Cost = stepping time x ranks / (nodes or particles x CFL sub-steps). Goals of issue 17: FE Q1 "
              f"{GOAL_US['fe']} us, CRK {GOAL_US['crk']} us (SPHinXsys, test_3d_taylor_bar, one core).", "",
              "| case | method | points a cell | unknowns a point | nodes | ranks | sub-steps | stepping (s) "
              "| cost (us) | goal (us) | cost / SPHinXsys |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        goal = GOAL_US["fe" if r["method"] == "fe" else "crk"]
+        goal = GOAL_US[r["method"].split()[0]]
         lines.append(f"| {r['case']} | {r['method']} | {r['points_a_cell']} | {r['unknowns_a_point']} | {r['nodes']} "
                      f"| {r['ranks']} | {r['steps']} | {r['stepping']:.2f} | {r['us']:.2f} | {goal} "
                      f"| {r['us'] / SPHINXSYS_US:.2f} |")
@@ -131,7 +131,8 @@ def write_results(args, rows, patches):
               "| integration | L2 error |", "|---|---|"]
     lines += [f"| {method} | {error:.2e} |" for method, error in patches.items()]
     open(os.path.join(HERE, "results.md"), "w").write("\n".join(lines) + "\n")
-    json.dump({"rows": rows, "patch": patches}, open(os.path.join(HERE, "results.json"), "w"), indent=1)
+    json.dump({"measured": measured, "rows": rows, "patch": patches},
+              open(os.path.join(HERE, "results.json"), "w"), indent=1)
 
 
 def main():
@@ -140,8 +141,13 @@ def main():
     parser.add_argument("--end-time", default="10e-6", help="of the issue's bar")
     parser.add_argument("--quarter-end-time", default="2e-6", help="of the quarter bar")
     parser.add_argument("--work", default="/tmp/ember_explicit_speed_3d")
+    parser.add_argument("--tabulate", action="store_true", help="only rewrite results.md from results.json")
     args = parser.parse_args()
     args.ember = os.path.join(args.build, "ember")
+    if args.tabulate:
+        saved = json.load(open(os.path.join(HERE, "results.json")))
+        write_results(saved["rows"], saved["patch"], saved.get("measured", "at an earlier run"))
+        return 0
 
     rows = []
     timed = ("fe", "fe one point", "crk gauss 27", "crk vci 8", "crk vci 1")
@@ -152,7 +158,7 @@ def main():
     for method in ("fe", "fe one point", "crk vci 8", "crk vci 1"):
         rows.append(timed_run(args, "quarter 5002", QUARTER, method, args.quarter_end_time, 2))
     patches = {method: patch_error(args, method) for method in METHODS}
-    write_results(args, rows, patches)
+    write_results(rows, patches, time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime()))
     print(open(os.path.join(HERE, "results.md")).read())
     return 0
 

@@ -100,7 +100,10 @@ def write_tables(rows):
                  f"mushroom radius {RADIUS_RANGE[0]*1e3:.1f}-{RADIUS_RANGE[1]*1e3:.1f} mm "
                  f"(/work/shared/reference/README.md). {SPHINXSYS} (issue 17).\n\n")
         md.write("Quarter bar, O-grid hexahedra with n cells across the radius (n + 1 nodes or particles "
-                 "on a radius). Cost per node-step = stepping time x ranks / (nodes x CFL sub-steps).\n\n")
+                 "on a radius). Cost per node-step = stepping time x ranks / (nodes x CFL sub-steps). "
+                 "The 80-us runs take minutes to hours and were run side by side (up to three on the two "
+                 "cores), so their times carry contention; the speed table is "
+                 "verification/explicit_speed_3d/results.md.\n\n")
         md.write("| method | n across radius | nodes | ranks | end time (us) | status | final length (mm) | in range "
                  "| mushroom radius (mm) | in range | peak eps_p | sub-steps | stepping (s) | wall (s) "
                  "| us per node-step |\n")
