@@ -141,6 +141,7 @@ def main():
     parser.add_argument("--end-time", type=float, default=80e-6)
     parser.add_argument("--speedup-time", type=float, default=5e-6,
                         help="run window of the 1- and 2-rank comparison at the finest resolution (0: none)")
+    parser.add_argument("--ranks", type=int, default=1, help="MPI ranks of the full-length runs")
     parser.add_argument("--speedup-only", action="store_true",
                         help="only the 1- and 2-rank comparison (at the largest of --resolutions)")
     parser.add_argument("--work", default="/tmp/ember_taylor_bar_3d")
@@ -172,7 +173,7 @@ def main():
             parser.error(f"unknown method '{method}' (one of: {', '.join(METHODS)})")
     for method in methods:
         for across in resolutions if not args.speedup_only else []:
-            keep(run(args, method, across, 1, args.end_time))
+            keep(run(args, method, across, args.ranks, args.end_time))
         if args.speedup_time > 0:
             for ranks in (1, 2):
                 keep(run(args, method, max(resolutions), ranks, args.speedup_time))

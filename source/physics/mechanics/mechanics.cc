@@ -486,6 +486,10 @@ namespace ember
       context.scene.fail("Discretization/Quadrature points",
                          "one point a cell (reduced integration with hourglass control) is for plane strain "
                          "and 3d; an axisymmetric body needs 2 or more");
+    if (context.scene.get_integer("Discretization/FE degree") != 1)
+      context.scene.fail("Discretization/Quadrature points",
+                         "one point a cell (with hourglass control) is for the Q1 element; FE degree " +
+                           context.scene.get("Discretization/FE degree") + " needs 2 or more points");
     hourglass = std::make_unique<HourglassControl<dim>>();
     const auto &tria = context.domain.triangulation();
     hourglass->reinit(tria.n_active_cells());
