@@ -12,6 +12,8 @@
 #include <ember/base/symmetric_eigen.h>
 #include <ember/physics/mechanics/kinematics.h>
 
+#include "../materials/material_test_tools.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -57,23 +59,14 @@ namespace
     return R * U;
   }
 
-  /** A rotation about a unit axis drawn from @p seed. */
+  /** A rotation about an axis drawn from @p seed. */
   Tensor<2, 3>
   rotation(const unsigned int seed)
   {
     Tensor<1, 3> axis;
     for (unsigned int d = 0; d < 3; ++d)
       axis[d] = std::sin(1.3 * seed + 2.1 * d + 0.4);
-    axis /= axis.norm();
-    const double angle = 3.0 * std::sin(0.7 * seed + 1.0);
-    Tensor<2, 3> K;
-    K[0][1] = -axis[2];
-    K[0][2] = axis[1];
-    K[1][0] = axis[2];
-    K[1][2] = -axis[0];
-    K[2][0] = -axis[1];
-    K[2][1] = axis[0];
-    return identity() + std::sin(angle) * K + (1 - std::cos(angle)) * K * K;
+    return material_tests::rotation(axis, 3.0 * std::sin(0.7 * seed + 1.0));
   }
 
   /** Worst relative reconstruction, orthonormality and eigenvalue errors over one class of spectra. */

@@ -19,6 +19,7 @@ import json
 import os
 import re
 import subprocess
+import sys
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -26,6 +27,8 @@ ROOT = os.path.dirname(os.path.dirname(HERE))
 BAR = os.path.join(ROOT, "prm", "taylor_bar_copper_3d.prm")
 QUARTER = os.path.join(ROOT, "prm", "taylor_bar_copper_3d_quarter.prm")
 PATCH = os.path.join(ROOT, "tests", "mechanics", "patch_fe_3d_distorted.prm")
+sys.path.insert(0, os.path.dirname(HERE))
+import discretizations_3d  # noqa: E402
 
 GOAL_US = {"fe": 1.5, "crk": 3.7}
 # Measured before this work, not re-run by this script (the scene format has changed since).
@@ -40,18 +43,9 @@ insertion."""
 SPHINXSYS_US = 3.7  # SPHinXsys test_3d_taylor_bar, 4,076 particles, one core (issue 17)
 PARTS = ["kinematics", "material_update", "stable_step", "bulk_viscosity", "internal_force",
          "boundary_forces", "communication"]
-METHODS = {
-    "fe": ["Discretization/Method=fe"],
-    "fe one point": ["Discretization/Method=fe", "Discretization/Quadrature points=1"],
-    "crk gauss 27": ["Discretization/Method=crk"],
-    "crk vci 8": ["Discretization/Method=crk", "Discretization/Quadrature points=2",
-                  "Discretization/CRK/Integration=vci"],
-    # One point a cell: passes the patch test; no stabilization against spurious modes (issue 13).
-    "crk vci 1": ["Discretization/Method=crk", "Discretization/Quadrature points=1",
-                  "Discretization/CRK/Integration=vci"],
-    # Not timed: shows that 8 Gauss points without VCI fail the patch test.
-    "crk gauss 8": ["Discretization/Method=crk", "Discretization/Quadrature points=2"],
-}
+# The studies' discretizations, and one not timed: 8 Gauss points without VCI fail the patch test.
+METHODS = dict(discretizations_3d.METHODS)
+METHODS["crk gauss 8"] = ["Discretization/Method=crk", "Discretization/Quadrature points=2"]
 
 
 def ember(args, scene, settings, out, ranks=1):

@@ -14,12 +14,15 @@ import json
 import os
 import re
 import subprocess
+import sys
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 SCENE = os.path.join(ROOT, "prm", "taylor_bar_copper_3d_quarter.prm")
 GEO = os.path.join(ROOT, "prm", "taylor_bar_quarter.geo")
+sys.path.insert(0, os.path.dirname(HERE))
+from discretizations_3d import METHODS  # noqa: E402
 
 # Published ranges (reference README, "Taylor bar impact, copper").
 LENGTH_RANGE = (21.4e-3, 21.7e-3)
@@ -27,17 +30,6 @@ RADIUS_RANGE = (7.0e-3, 7.2e-3)
 # SPHinXsys test_3d_taylor_bar on this machine class (issue 17): 5 particles across the radius.
 SPHINXSYS = "SPHinXsys (5 particles across the radius): 21.84 mm, 6.29 mm; it fails at 8 and 10"
 
-# The discretizations: name -> scene settings.
-METHODS = {
-    "fe": ["Discretization/Method=fe"],
-    "fe one point": ["Discretization/Method=fe", "Discretization/Quadrature points=1"],
-    "crk gauss 27": ["Discretization/Method=crk"],
-    "crk vci 8": ["Discretization/Method=crk", "Discretization/Quadrature points=2",
-                  "Discretization/CRK/Integration=vci"],
-    # One point a cell: VCI passes the patch test, but nothing stabilizes it (issue 13).
-    "crk vci 1": ["Discretization/Method=crk", "Discretization/Quadrature points=1",
-                  "Discretization/CRK/Integration=vci"],
-}
 
 
 def mesh_script(work, across):

@@ -1,0 +1,13 @@
+"""The discretizations the 3d explicit studies compare (verification/explicit_speed_3d,
+verification/taylor_bar_3d): name -> the scene settings that select it."""
+
+METHODS = {
+    "fe": ["Discretization/Method=fe"],
+    "fe one point": ["Discretization/Method=fe", "Discretization/Quadrature points=1"],
+    "crk gauss 27": ["Discretization/Method=crk"],
+    "crk vci 8": ["Discretization/Method=crk", "Discretization/Quadrature points=2",
+                  "Discretization/CRK/Integration=vci"],
+    # One point a cell: VCI passes the patch test, but nothing stabilizes it (issue 13).
+    "crk vci 1": ["Discretization/Method=crk", "Discretization/Quadrature points=1",
+                  "Discretization/CRK/Integration=vci"],
+}
