@@ -2,10 +2,10 @@
 // benchmark of ../../shared/reference/README.md), axis z, impact face z = 0:
 // an O-grid of hexahedra (a square core and two ring blocks) with n cells
 // across the radius and cells of about R / n along the axis.
-// verification/taylor_bar_3d/run.py writes copies with other n.
+// Other n: set Geometry/Mesh script numbers = n=16 (verification/taylor_bar_3d/).
 R = 3.2e-3;
 L = 32.4e-3;
-n = 8;              // cells across the radius (even)
+DefineConstant[ n = {8, Name "n"} ];  // cells across the radius (even; Geometry/Mesh script numbers)
 a = 0.4 * R;        // half side of the core square
 ns = n / 2;         // cells across the core (and along each quarter arc)
 nr = n - ns;        // cells across the ring

@@ -7,6 +7,8 @@
 #include <ember/base/scene.h>
 #include <ember/geometry/domain.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -37,6 +39,12 @@ namespace ember
                       dealii::Patterns::FileName(),
                       "A gmsh mesh (.msh) or gmsh script (.geo, meshed by the gmsh executable) "
                       "to read instead of a generator; relative to the scene file's folder.");
+    prm.declare_entry("Mesh script numbers",
+                      "",
+                      dealii::Patterns::List(dealii::Patterns::Anything()),
+                      "Numbers handed to a .geo mesh script, as 'name=value' pairs separated by "
+                      "commas (gmsh -setnumber): the script reads them through DefineConstant, "
+                      "e.g. 'n=16' for the cells across the radius of prm/taylor_bar_quarter.geo.");
     prm.declare_entry("Global refinement",
                       "3",
                       dealii::Patterns::Integer(0, 20),
@@ -158,6 +166,37 @@ namespace ember
   }
 
   template <int dim>
+  std::string
+  Domain<dim>::mesh_script_numbers(const Scene &scene) const
+  {
+    // Checked here, since they go on gmsh's command line.
+    const std::string parameter = "Geometry/Mesh script numbers";
+    std::string       options;
+    for (const auto &pair : scene.get_list(parameter))
+      {
+        const auto        equal = pair.find('=');
+        const std::string name  = trim(pair.substr(0, equal));
+        const std::string value = equal == std::string::npos ? "" : trim(pair.substr(equal + 1));
+        const bool        good_name =
+          !name.empty() && !std::isdigit(static_cast<unsigned char>(name[0])) &&
+          std::all_of(name.begin(), name.end(), [](const char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
+        std::size_t end = 0;
+        try
+          {
+            std::stod(value, &end);
+          }
+        catch (const std::exception &)
+          {
+            end = 0;
+          }
+        if (!good_name || value.empty() || end != value.size())
+          scene.fail(parameter, "'" + pair + "' is not of the form name=number");
+        options += " -setnumber " + name + " " + value;
+      }
+    return options;
+  }
+
+  template <int dim>
   void
   Domain<dim>::read_mesh_file(const Scene &scene, const std::string &work_directory)
   {
@@ -179,8 +218,8 @@ namespace ember
         if (dealii::Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
           {
             std::filesystem::create_directories(work_directory);
-            const std::string command = "gmsh -" + std::to_string(dim) +
-                                        " -format msh2 -v 1 -o '" + msh + "' '" + file +
+            const std::string command = "gmsh -" + std::to_string(dim) + " -format msh2 -v 1" +
+                                        mesh_script_numbers(scene) + " -o '" + msh + "' '" + file +
                                         "' > '" + msh + ".log' 2>&1";
             status = std::system(command.c_str());
           }
@@ -191,6 +230,8 @@ namespace ember
       }
     else if (extension != ".msh")
       scene.fail(parameter, "expected a gmsh .msh mesh or .geo script");
+    else if (!scene.get_list("Geometry/Mesh script numbers").empty())
+      scene.fail("Geometry/Mesh script numbers", "only a .geo mesh script takes numbers, '" + file + "' is a mesh");
 
     mesh_file = file;
     try

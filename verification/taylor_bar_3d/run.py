@@ -12,7 +12,6 @@ separate invocations side by side; results.md is rewritten from all rows."""
 import argparse
 import json
 import os
-import re
 import subprocess
 import sys
 import time
@@ -20,7 +19,6 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 SCENE = os.path.join(ROOT, "prm", "taylor_bar_copper_3d_quarter.prm")
-GEO = os.path.join(ROOT, "prm", "taylor_bar_quarter.geo")
 sys.path.insert(0, os.path.dirname(HERE))
 from discretizations_3d import METHODS  # noqa: E402
 
@@ -32,21 +30,10 @@ SPHINXSYS = "SPHinXsys (5 particles across the radius): 21.84 mm, 6.29 mm; it fa
 
 
 
-def mesh_script(work, across):
-    """A copy of the quarter-bar .geo with `across` cells across the radius."""
-    text = open(GEO).read()
-    text, count = re.subn(r"^n = \d+;", f"n = {across};", text, flags=re.M)
-    assert count == 1, "prm/taylor_bar_quarter.geo has no line 'n = <cells>;'"
-    path = os.path.join(work, f"taylor_bar_quarter_n{across}.geo")
-    os.makedirs(work, exist_ok=True)
-    open(path, "w").write(text)
-    return path
-
-
 def run(args, method, across, ranks, end_time):
     out = os.path.join(args.work, f"{method.replace(' ', '_')}_n{across}_np{ranks}_t{end_time}")
     command = [os.environ.get("EMBER", os.path.join(args.build, "ember")), SCENE, "--output-dir", out,
-               "--set", f"Geometry/Mesh file={mesh_script(args.work, across)}",
+               "--set", f"Geometry/Mesh script numbers=n={across}",
                "--set", f"Time/End time={end_time}"]
     for setting in METHODS[method]:
         command += ["--set", setting]

@@ -113,6 +113,9 @@ namespace ember
 
     void
     read_mesh_file(const Scene &scene, const std::string &work_directory);
+    /** gmsh's -setnumber options from Geometry/Mesh script numbers (checked). */
+    std::string
+    mesh_script_numbers(const Scene &scene) const;
 
     /** Make the coarse mesh in @p t, from the generator or the mesh file. */
     void
