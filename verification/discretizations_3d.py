@@ -7,7 +7,8 @@ METHODS = {
     "crk gauss 27": ["Discretization/Method=crk"],
     "crk vci 8": ["Discretization/Method=crk", "Discretization/Quadrature points=2",
                   "Discretization/CRK/Integration=vci"],
-    # One point a cell: VCI passes the patch test, but nothing stabilizes it (issue 13).
+    # One point a cell: VCI passes the patch test; hourglass control on the particles at the
+    # cell's vertices resists the patterns the centre point cannot see.
     "crk vci 1": ["Discretization/Method=crk", "Discretization/Quadrature points=1",
                   "Discretization/CRK/Integration=vci"],
 }

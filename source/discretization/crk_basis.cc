@@ -711,6 +711,23 @@ namespace ember
   }
 
   template <int dim>
+  std::vector<unsigned int>
+  CRKBasis<dim>::vertex_unknowns(const cell_iterator &cell, const ShapeData<dim> &data) const
+  {
+    // A vertex's particle is one of the cell's unknowns (its support covers
+    // the cell); unjittered particles sit on the vertices exactly.
+    std::vector<unsigned int> local(cell->n_vertices(), dealii::numbers::invalid_unsigned_int);
+    for (unsigned int v = 0; v < local.size(); ++v)
+      for (unsigned int i = 0; i < data.n_dofs(); ++i)
+        {
+          const unsigned int I = data.dof_indices[i];
+          if (cloud->position(I).distance(cell->vertex(v)) < 1e-10 * cloud->spacing(I))
+            local[v] = i;
+        }
+    return local;
+  }
+
+  template <int dim>
   const rk::ParticleCloud<dim> &
   CRKBasis<dim>::particles() const
   {

@@ -204,6 +204,17 @@ namespace ember
   }
 
   template <int dim>
+  std::vector<unsigned int>
+  FEBasis<dim>::vertex_unknowns(const cell_iterator &cell, const ShapeData<dim> & /*data*/) const
+  {
+    // FE_Q numbers its vertex unknowns first, in vertex order.
+    std::vector<unsigned int> local(cell->n_vertices());
+    for (unsigned int v = 0; v < local.size(); ++v)
+      local[v] = v;
+    return local;
+  }
+
+  template <int dim>
   const dealii::DoFHandler<dim> &
   FEBasis<dim>::dof_handler() const
   {

@@ -126,6 +126,15 @@ namespace ember
     /** The standard cell quadrature (deal.II Gauss rule of the chosen order). */
     virtual const dealii::Quadrature<dim> &
     cell_quadrature() const = 0;
+
+    /**
+     * For each vertex of @p cell (deal.II's order), the local index in
+     * @p data (reinit's shape data of the cell) of the unknown that sits on
+     * it; numbers::invalid_unsigned_int where none does (a jittered particle).
+     * Hourglass control acts on these.
+     */
+    virtual std::vector<unsigned int>
+    vertex_unknowns(const cell_iterator &cell, const ShapeData<dim> &data) const = 0;
   };
 
   /** Declare the Discretization section. */

@@ -84,6 +84,8 @@ namespace ember
                     const std::string &                       name) const override;
     const dealii::Quadrature<dim> &
     cell_quadrature() const override;
+    std::vector<unsigned int>
+    vertex_unknowns(const cell_iterator &cell, const ShapeData<dim> &data) const override;
 
     const rk::ParticleCloud<dim> &
     particles() const;

@@ -37,6 +37,7 @@ namespace ember
   HourglassControl<dim>::reinit(const unsigned int n_cells)
   {
     gamma.assign(n_cells, Modes{});
+    vertex_unknowns.assign(n_cells, {});
     stiffness.assign(n_cells, 0.0);
   }
 
@@ -44,6 +45,7 @@ namespace ember
   void
   HourglassControl<dim>::set_cell(const unsigned int                                index,
                                   const std::array<dealii::Point<dim>, n_vertices> &vertices,
+                                  const std::array<unsigned int, n_vertices> &      unknowns,
                                   const dealii::Tensor<1, dim> *                    gradients,
                                   const double                                      volume,
                                   const double                                      modulus,
@@ -52,7 +54,8 @@ namespace ember
     double gradient_squares = 0;
     for (unsigned int I = 0; I < n_vertices; ++I)
       gradient_squares += gradients[I].norm_square();
-    stiffness[index] = kappa * modulus * volume * gradient_squares / n_vertices;
+    vertex_unknowns[index] = unknowns;
+    stiffness[index]       = kappa * modulus * volume * gradient_squares / n_vertices;
     for (unsigned int a = 0; a < n_modes; ++a)
       {
         // Remove the linear part of h_a: gamma_a . (c + A X) = 0 for every c, A.
@@ -71,16 +74,17 @@ namespace ember
                                     std::vector<dealii::Tensor<1, dim>> &      f) const
   {
     const Modes &g      = gamma[index];
+    const auto & local  = vertex_unknowns[index];
     const double k      = stiffness[index];
     double       energy = 0;
     for (unsigned int a = 0; a < n_modes; ++a)
       {
         dealii::Tensor<1, dim> q;
         for (unsigned int I = 0; I < n_vertices; ++I)
-          q += g[a][I] * u[I];
+          q += g[a][I] * u[local[I]];
         energy += 0.5 * k * q.norm_square();
         for (unsigned int I = 0; I < n_vertices; ++I)
-          f[I] -= (k * g[a][I]) * q;
+          f[local[I]] -= (k * g[a][I]) * q;
       }
     return energy;
   }

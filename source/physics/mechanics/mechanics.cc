@@ -1,4 +1,7 @@
 #include <deal.II/base/quadrature_lib.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/mapping_q1.h>
 
 #include <ember/base/function_expression.h>
 #include <ember/base/input_error.h>
@@ -46,7 +49,8 @@ namespace ember
                         "kappa of the hourglass control (Flanagan-Belytschko stiffness form, "
                         "k = kappa (K + 4/3 G) V sum |Grad N|^2 / n_vertices) that FE with one point "
                         "a cell (Discretization/Quadrature points = 1) needs against its zero-energy "
-                        "modes; unused by other discretizations. The elastic stiffness resists plastic "
+                        "modes, and CRK at one point a cell too (on the coefficients of the particles at "
+                        "the cell's vertices); unused by other discretizations. The elastic stiffness resists plastic "
                         "flow too: on the 3d copper Taylor bar 0.05 shortens the mushroom radius by 19%, "
                         "0.005 by 4%, 0.001 by 1% (doc/mechanics.md).");
       prm.declare_entry("Temperature",
@@ -477,34 +481,71 @@ namespace ember
   void
   Mechanics<dim>::setup_hourglass_control()
   {
-    // A Q1 cell integrated at its centre alone cannot see its bilinear
-    // (hourglass) displacement patterns; they need a stiffness of their own.
-    const bool one_point = basis().interpolates() && basis().cell_quadrature().size() == 1;
-    if (!one_point)
+    // A cell integrated at its centre alone cannot see the bilinear
+    // (hourglass) patterns of the unknowns on its vertices, FE nodal values
+    // or CRK particle coefficients; they need a stiffness of their own.
+    if (basis().cell_quadrature().size() != 1)
       return;
-    if (geometry == MechanicsGeometry::axisymmetric)
-      context.scene.fail("Discretization/Quadrature points",
-                         "one point a cell (reduced integration with hourglass control) is for plane strain "
-                         "and 3d; an axisymmetric body needs 2 or more");
-    if (context.scene.get_integer("Discretization/FE degree") != 1)
-      context.scene.fail("Discretization/Quadrature points",
-                         "one point a cell (with hourglass control) is for the Q1 element; FE degree " +
-                           context.scene.get("Discretization/FE degree") + " needs 2 or more points");
+    check_one_point_integration();
     hourglass = std::make_unique<HourglassControl<dim>>();
     const auto &tria = context.domain.triangulation();
     hourglass->reinit(tria.n_active_cells());
+    // The linear part that gamma removes is the Q1 interpolant's, whatever
+    // the basis: Q1 gradients at the centre on the straight-sided cell.
+    const dealii::FE_Q<dim>  q1(1);
+    dealii::FEValues<dim>    centre(dealii::StaticMappingQ1<dim>::mapping, q1, dealii::QMidpoint<dim>(),
+                                 dealii::update_gradients | dealii::update_JxW_values);
+    std::vector<dealii::Tensor<1, dim>> gradients(q1.n_dofs_per_cell());
     for (const auto &cell : tria.active_cell_iterators())
       if (cell->is_locally_owned())
         {
+          centre.reinit(cell);
           std::array<dealii::Point<dim>, HourglassControl<dim>::n_vertices> vertices;
+          std::array<unsigned int, HourglassControl<dim>::n_vertices>       unknowns;
+          const auto on_vertices = basis().vertex_unknowns(cell, cell_shape(cell));
           for (unsigned int v = 0; v < vertices.size(); ++v)
-            vertices[v] = cell->vertex(v);
-          const ShapeData<dim> &data = cell_shape(cell);
-          hourglass->set_cell(cell->active_cell_index(), vertices, data.gradients.at_point(0), data.mesh_JxW[0],
+            {
+              vertices[v]  = cell->vertex(v);
+              unknowns[v]  = on_vertices[v];
+              gradients[v] = centre.shape_grad(v, 0);
+              if (unknowns[v] == dealii::numbers::invalid_unsigned_int)
+                fail_without_vertex_particle();
+            }
+          hourglass->set_cell(cell->active_cell_index(), vertices, unknowns, gradients.data(), centre.JxW(0),
                               reference_modulus, hourglass_stiffness);
         }
     context.log << "  mechanics: one point a cell, Flanagan-Belytschko hourglass stiffness " << hourglass_stiffness
                 << std::endl;
+  }
+
+  template <int dim>
+  void
+  Mechanics<dim>::fail_without_vertex_particle() const
+  {
+    const std::string need = "one point a cell needs hourglass control on the particles at the cell's vertices, ";
+    if (context.scene.get_double("Discretization/CRK/Jitter") > 0)
+      context.scene.fail("Discretization/CRK/Jitter",
+                         need + "and jittered particles are off their vertices; use no jitter or 2 or more points");
+    context.scene.fail("Discretization/CRK/Normalized support size",
+                       need + "and a vertex's particle does not reach the cell's centre; use a larger support or 2 "
+                              "or more points");
+  }
+
+  template <int dim>
+  void
+  Mechanics<dim>::check_one_point_integration() const
+  {
+    if (geometry == MechanicsGeometry::axisymmetric)
+      context.scene.fail("Discretization/Quadrature points",
+                         "one point a cell (reduced integration with hourglass control) is for plane strain "
+                         "and 3d; an axisymmetric body needs 2 or more");
+    const bool fe = basis().interpolates();
+    const std::string degree = fe ? "FE degree" : "CRK/Particle degree";
+    if (context.scene.get_integer("Discretization/" + degree) != 1)
+      context.scene.fail("Discretization/Quadrature points",
+                         std::string("one point a cell (with hourglass control) is for ") +
+                           (fe ? "the Q1 element" : "particles on the vertices only") + "; " + degree + " " +
+                           context.scene.get("Discretization/" + degree) + " needs 2 or more points");
   }
 
   template <int dim>

@@ -269,6 +269,12 @@ namespace ember
     /** Build the hourglass control if FE cells are integrated at one point. */
     void
     setup_hourglass_control();
+    /** Refuse one point a cell where hourglass control cannot act (axisymmetric, higher degrees). */
+    void
+    check_one_point_integration() const;
+    /** Refuse CRK at one point a cell when a vertex carries no particle of the cell (why, by parameter). */
+    [[noreturn]] void
+    fail_without_vertex_particle() const;
     void
     assemble_lumped_mass();
     void
