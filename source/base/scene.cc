@@ -91,6 +91,18 @@ namespace ember
       } leave{prm, sections.size()};
       return f(prm, name);
     }
+
+    /** Whether @p file holds nothing but blanks and '#' comments. */
+    bool
+    is_blank(const std::string &file)
+    {
+      std::ifstream in(file);
+      std::string   line;
+      while (std::getline(in, line))
+        if (!trim(line.substr(0, line.find('#'))).empty())
+          return false;
+      return true;
+    }
   } // namespace
 
   Scene::Scene(dealii::ParameterHandler &                             prm,
@@ -107,6 +119,10 @@ namespace ember
                       "' (it does not exist or is not readable)");
     }
     record_line_numbers();
+    require_input(!is_blank(scene_file),
+                  "scene file '" + scene_file +
+                    "' is empty (nothing but blanks and comments); a scene says at least what to simulate, "
+                    "and the defaults alone are not a scene");
     try
       {
         prm.parse_input(scene_file, "", false, false);

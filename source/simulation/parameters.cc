@@ -61,8 +61,9 @@ namespace ember
       prm.declare_entry("Expected rates",
                         "",
                         dealii::Patterns::Anything(),
-                        "Rates the last cycle must show: 'L2=2, H1=1' (each within the tolerance), "
-                        "'H1>=1' or 'L2<=0.1' (bounds, the tolerance allowed); the run fails otherwise.");
+                        "Rates the last cycle must show: 'L2=2, H1=1' are the rates theory promises, lower "
+                        "bounds less the tolerance (a faster rate holds, and its surplus is reported), as "
+                        "'H1>=1' is; 'L2<=0.1' is an upper bound plus the tolerance. The run fails otherwise.");
       prm.declare_entry("Rate tolerance",
                         "0.1",
                         dealii::Patterns::Double(0),

@@ -52,12 +52,11 @@ namespace ember
           study.print(std::cout, options.deterministic);
         }
       results["convergence"]   = study.to_json();
-      const std::string failed = study.check_expected_rates(scene);
-      if (!failed.empty())
-        throw RunError("Verification: " + failed + " (" + scene.file() + ", Verification/Expected rates)");
-      if (!trim(scene.get("Verification/Expected rates")).empty())
-        report.log() << "Expected rates hold: " << scene.get("Verification/Expected rates") << " within "
-                     << scene.get("Verification/Rate tolerance") << std::endl;
+      const auto rates = study.check_expected_rates(scene);
+      if (!rates.failures.empty())
+        throw RunError("Verification: " + rates.failures + " (" + scene.file() + ", Verification/Expected rates)");
+      if (!rates.verdicts.empty())
+        report.log() << "Expected rates hold: " << rates.verdicts << std::endl;
     }
   } // namespace
 

@@ -151,52 +151,69 @@ namespace ember
     return json;
   }
 
-  std::string
+  namespace
+  {
+    /** One item of Verification/Expected rates: "L2=2", "H1>=1" or "Linf<=0.1". */
+    struct ExpectedRate
+    {
+      std::string norm;
+      bool        upper_bound;
+      double      target;
+    };
+
+    ExpectedRate
+    parse_expected_rate(const Scene &scene, const std::string &item)
+    {
+      const auto        op_at = item.find_first_of("<>=");
+      const std::string norm  = op_at == std::string::npos ? "" : trim(item.substr(0, op_at));
+      const bool        bound = op_at != std::string::npos && item[op_at] != '=';
+      if (op_at == std::string::npos || (norm != "L2" && norm != "H1" && norm != "Linf") ||
+          (bound && (op_at + 1 >= item.size() || item[op_at + 1] != '=')))
+        scene.fail("Verification/Expected rates", "'" + item + "' is not of the form L2=2, H1>=1 or Linf<=0.1");
+      try
+        {
+          return {norm, item[op_at] == '<', std::stod(item.substr(op_at + (bound ? 2 : 1)))};
+        }
+      catch (const std::exception &)
+        {
+          scene.fail("Verification/Expected rates", "'" + item + "' has no number");
+        }
+    }
+
+    std::string
+    number(const double x)
+    {
+      std::ostringstream s;
+      s << x;
+      return s.str();
+    }
+  } // namespace
+
+  ConvergenceStudy::RateVerdicts
   ConvergenceStudy::check_expected_rates(const Scene &scene) const
   {
     const auto expected = scene.get_list("Verification/Expected rates");
     if (expected.empty())
-      return "";
+      return {};
     if (cycles.size() < 2)
       scene.fail("Verification/Expected rates", "checking rates needs Refinement cycles >= 2");
     const double tolerance = scene.get_nonnegative_double("Verification/Rate tolerance");
 
-    std::ostringstream failures;
+    RateVerdicts result;
     for (const std::string &item : expected)
       {
-        // "L2=2" (within the tolerance), "H1>=1" or "L2<=0.1" (bounds).
-        const auto        op_at = item.find_first_of("<>=");
-        const std::string norm  = trim(item.substr(0, op_at));
-        std::string       op    = "=";
-        std::size_t       value_at = op_at + 1;
-        if (op_at != std::string::npos && op_at + 1 < item.size() && item[op_at + 1] == '=' &&
-            item[op_at] != '=')
-          {
-            op       = item.substr(op_at, 2);
-            value_at = op_at + 2;
-          }
-        if (op_at == std::string::npos || (norm != "L2" && norm != "H1" && norm != "Linf") ||
-            (item[op_at] != '=' && op == "="))
-          scene.fail("Verification/Expected rates",
-                     "'" + item + "' is not of the form L2=2, H1>=1 or Linf<=0.1");
-        double target = 0;
-        try
-          {
-            target = std::stod(item.substr(value_at));
-          }
-        catch (const std::exception &)
-          {
-            scene.fail("Verification/Expected rates", "'" + item + "' has no number");
-          }
-        const double last = rates(norm).back();
-        const bool   holds = op == ">=" ? last >= target - tolerance :
-                             op == "<=" ? last <= target + tolerance :
-                                          std::abs(last - target) <= tolerance;
-        if (!holds)
-          failures << (failures.str().empty() ? "" : "; ") << norm << " rate " << last << " is not "
-                   << (op == "=" ? "within " : (op == ">=" ? "above " : "below ")) << (op == "=" ? std::to_string(tolerance) + " of " : "")
-                   << target << (op == "=" ? "" : " (tolerance " + std::to_string(tolerance) + ")");
+        const ExpectedRate rate = parse_expected_rate(scene, item);
+        const double       last = rates(rate.norm).back();
+        const bool holds = rate.upper_bound ? last <= rate.target + tolerance : last >= rate.target - tolerance;
+        const std::string said = rate.norm + " rate " + number(last) + (rate.upper_bound ? ", at most " : ", at least ") +
+                                 number(rate.target) + " expected";
+        const bool        beyond = rate.upper_bound ? last > rate.target : last < rate.target;
+        const std::string margin = !holds ? " (tolerance " + number(tolerance) + ")" :
+                                   beyond ? " (within the tolerance " + number(tolerance) + ")" :
+                                   rate.upper_bound ? "" : " (surplus " + number(last - rate.target) + ")";
+        std::string &list = holds ? result.verdicts : result.failures;
+        list += (list.empty() ? "" : "; ") + said + margin;
       }
-    return failures.str();
+    return result;
   }
 } // namespace ember

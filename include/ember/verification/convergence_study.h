@@ -51,12 +51,20 @@ namespace ember
     JsonValue
     to_json() const;
 
+    /** What check_expected_rates found: what failed (empty if nothing) and each rate's verdict. */
+    struct RateVerdicts
+    {
+      std::string failures;
+      std::string verdicts;
+    };
+
     /**
      * Compare the last rates with the scene's "Verification/Expected rates"
-     * (e.g. "L2=2, H1=1") within "Verification/Rate tolerance". Returns an
-     * empty string when they hold, otherwise what failed.
+     * within "Verification/Rate tolerance". "L2=2" is the rate theory
+     * promises, a lower bound: a faster rate (CRK superconverges) holds and
+     * its surplus is reported; "H1>=1" says the same; "L2<=0.1" is an upper bound.
      */
-    std::string
+    RateVerdicts
     check_expected_rates(const Scene &scene) const;
 
   private:

@@ -426,9 +426,10 @@ namespace ember
   Chemistry<dim>::locate_uniform_ignition(const dealii::Vector<double> &before, const double t, const double dt)
   {
     // Re-integrate the step in tenths, and the tenth that crosses in tenths
-    // again, until the crossing is pinned to 1e-6 of the step and the state
-    // at its end is within 1% of the threshold (a runaway can heat by
-    // thousands of kelvin in 1e-15 s).
+    // again, until the crossing is pinned to the integrator's relative
+    // tolerance of the time (so the precision follows the tolerance, not the
+    // scene's step) and the state at its end is within 1% of the threshold (a
+    // runaway can heat by thousands of kelvin in 1e-15 s).
     double                 t_low = t, t_high = t + dt;
     dealii::Vector<double> y_low = before, y_high = state.vector();
     for (unsigned int level = 0; level < 40; ++level)
@@ -448,7 +449,8 @@ namespace ember
                 break;
               }
           }
-        if (level >= 5 && y_high[0] <= 1.01 * ignition_temperature)
+        if (t_high - t_low <= settings.relative_tolerance * std::abs(t_high) &&
+            y_high[0] <= 1.01 * ignition_temperature)
           break;
         if (t_high - t_low <= 1e-15 * std::abs(t_high))
           break;
