@@ -44,9 +44,18 @@ file(GLOB_RECURSE EMBER_LIBRARY_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/source/*.cc)
 list(REMOVE_ITEM EMBER_LIBRARY_SOURCES ${CMAKE_SOURCE_DIR}/source/main.cc)
 
+# The commit and build type each run records (summary.json), refreshed at every build.
+set(EMBER_BUILD_INFO ${CMAKE_BINARY_DIR}/generated/build_info.cc)
+add_custom_target(ember_build_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUTPUT=${EMBER_BUILD_INFO}
+    -DBUILD_TYPE=${CMAKE_BUILD_TYPE} -P ${CMAKE_SOURCE_DIR}/cmake/build_info.cmake
+  BYPRODUCTS ${EMBER_BUILD_INFO}
+  COMMENT "Recording the commit")
+
 # A shared library: physics register themselves through static objects, which a
 # static archive would let the linker drop.
-add_library(ember_lib SHARED ${EMBER_LIBRARY_SOURCES})
+add_library(ember_lib SHARED ${EMBER_LIBRARY_SOURCES} ${EMBER_BUILD_INFO})
+add_dependencies(ember_lib ember_build_info)
 # The explicit force loop and the material updates run at every point of every
 # sub-step; deal.II's flags say -O2, these files get -O3 (IEEE arithmetic
 # still: no fast-math).

@@ -1,9 +1,13 @@
+#include <ember/base/build_info.h>
 #include <ember/base/scene.h>
+#include <ember/io/screen_log.h>
 #include <ember/simulation.h>
+#include <ember/simulation/parameter_record.h>
 #include <ember/simulation/run_report.h>
 
 #include <filesystem>
 #include <iostream>
+#include <thread>
 
 namespace ember
 {
@@ -18,6 +22,9 @@ namespace ember
     summary["method"]           = scene.get("Discretization/Method");
     summary["mpi_ranks"]        = dealii::Utilities::MPI::n_mpi_processes(comm);
     summary["output_directory"] = directory;
+    summary["commit"]           = build_info::commit();
+    summary["build_type"]       = build_info::build_type();
+    summary["cores"]            = static_cast<long>(std::thread::hardware_concurrency());
     return summary;
   }
 
@@ -47,9 +54,38 @@ namespace ember
       {
         std::filesystem::create_directories(folder);
         std::filesystem::remove(folder + "/summary.json");
+        screen_log = std::make_unique<ScreenLog>(folder + "/log.txt");
       }
     MPI_Barrier(comm);
     record = summary_header(scene, dim, comm, folder);
+    keep_run_record();
+  }
+
+  RunReport::~RunReport() = default;
+
+  void
+  RunReport::keep_run_record()
+  {
+    namespace fs                 = std::filesystem;
+    const std::string as_given   = folder + "/scene.prm";
+    JsonValue         run_record = JsonValue::object();
+    run_record["scene_as_given"] = "scene.prm";
+    run_record["parameters"]     = "parameters.prm";
+    run_record["parameters_json"] = "parameters.json";
+    run_record["log"]            = "log.txt";
+    JsonValue overrides          = JsonValue::array();
+    for (const auto &[path, value] : scene.overrides())
+      overrides.push_back(path + "=" + value);
+    run_record["overrides"] = overrides;
+    record["run_record"]    = run_record;
+    if (!root)
+      return;
+    std::error_code same_error;
+    if (!(fs::exists(as_given) && fs::equivalent(scene.file(), as_given, same_error)))
+      fs::copy_file(scene.file(), as_given, fs::copy_options::overwrite_existing);
+    write_changed_parameters(scene.parameters(), folder + "/parameters.prm");
+    // Short: values only; the descriptions are in doc/parameters.md.
+    scene.parameters().print_parameters(folder + "/parameters.json", dealii::ParameterHandler::ShortJSON);
   }
 
   void
@@ -104,7 +140,10 @@ namespace ember
     record["results"]   = results;
     record["wall_time"] = wall_seconds();
     if (root)
-      write_json_file(folder + "/summary.json", record);
+      {
+        write_json_file(folder + "/summary.json", record);
+        screen_log->write_to_file(std::string("failed: ") + error.what() + "\n");
+      }
   }
 
   void

@@ -16,6 +16,7 @@
 namespace ember
 {
   class Scene;
+  class ScreenLog;
 
   /** The output folder: --output-dir, else Output/Directory, else output/<scene>. */
   std::string
@@ -32,13 +33,16 @@ namespace ember
   /**
    * The frame of a run or of a study of runs: its output folder (a summary
    * left by an earlier run removed, so it cannot pass for this one's), the
-   * screen log, the timers, and summary.json at the end, "completed" with
-   * the timers and results or "failed" with the message.
+   * run's record in it (scene.prm, the scene as given; parameters.prm and
+   * parameters.json, every parameter's value after the --set overrides;
+   * log.txt, what the screen showed), the timers, and summary.json at the
+   * end, "completed" with the timers and results or "failed" with the message.
    */
   class RunReport
   {
   public:
     RunReport(const Scene &scene, const RunOptions &options, unsigned int dim, MPI_Comm comm);
+    ~RunReport();
 
     /** "Ember <version>: scene <file>, <dim>d[, N MPI ranks]" and the enabled physics. */
     void
@@ -76,9 +80,14 @@ namespace ember
     std::string                                 folder;
     std::unique_ptr<dealii::ConditionalOStream> screen;
     std::unique_ptr<dealii::TimerOutput>        timers;
+    std::unique_ptr<ScreenLog>                  screen_log;
     JsonValue                                   record;
 
     double
     wall_seconds() const;
+
+    /** Write the scene as given and its effective parameters; name them in summary.json. */
+    void
+    keep_run_record();
   };
 } // namespace ember
