@@ -207,6 +207,7 @@ namespace ember
         const double dt = std::min(settings.time_step, end - time);
         scheme->advance(time, dt);
         time += dt;
+        last_dt = dt;
         ++steps;
         progress.update(steps, time, dt);
         record(steps);
@@ -234,10 +235,10 @@ namespace ember
   }
 
   template <int dim>
-  std::vector<std::pair<std::string, double>>
+  std::vector<MonitoredValue>
   Simulation<dim>::monitored_values() const
   {
-    std::vector<std::pair<std::string, double>> values;
+    std::vector<MonitoredValue> values;
     for (const auto &p : physics)
       for (const auto &v : p->monitored_values(probes.get()))
         values.push_back(v);
@@ -254,7 +255,7 @@ namespace ember
     if (!settings.writes_output || !series->wanted(step))
       return;
     dealii::TimerOutput::Scope scope(timer, "output");
-    series->add(step, time, monitored_values());
+    series->add(step, time, step == 0 ? 0.0 : last_dt, monitored_values());
   }
 
   template <int dim>
@@ -266,8 +267,9 @@ namespace ember
     for (const auto &p : physics)
       {
         p->write_results(results);
-        for (const auto &[name, value] : p->monitored_values(probes.get()))
-          results[name] = value;
+        for (const auto &v : p->monitored_values(probes.get()))
+          if (v.kind == MonitoredValue::Kind::state)
+            results[v.name] = v.value;
       }
     for (const auto &c : couplings)
       c->write_results(results);

@@ -7,6 +7,7 @@
 #include <deal.II/base/timer.h>
 
 #include <ember/base/json_writer.h>
+#include <ember/io/monitored_value.h>
 #include <ember/simulation/run_options.h>
 #include <ember/verification/error_norms.h>
 
@@ -126,6 +127,8 @@ namespace ember
     std::unique_ptr<TimeSeries>                  series;
 
     double       time     = 0;
+    /** The size of the last step taken (time_series.csv). */
+    double       last_dt  = 0;
     unsigned int steps    = 0;
     bool         stopped  = false;
 
@@ -147,7 +150,7 @@ namespace ember
     /** Fields as output number @p index. */
     void
     write_output(unsigned int index) const;
-    std::vector<std::pair<std::string, double>>
+    std::vector<MonitoredValue>
     monitored_values() const;
   };
 

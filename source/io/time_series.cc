@@ -29,23 +29,31 @@ namespace ember
   }
 
   void
-  TimeSeries::add(const unsigned int                                 step,
-                  const double                                       time,
-                  const std::vector<std::pair<std::string, double>> &values)
+  TimeSeries::add(const unsigned int                 step,
+                  const double                       time,
+                  const double                       dt,
+                  const std::vector<MonitoredValue> &values)
   {
     if (!writer)
       return;
     if (!file.is_open())
       {
         file.open(filename);
-        file << "step,time";
+        file << "step,time [s],dt [s]";
         for (const auto &v : values)
-          file << ',' << v.first;
+          file << ',' << v.name << " [" << v.unit << ']';
         file << '\n';
+        previous_counts.assign(values.size(), 0.0);
       }
-    file << step << ',' << std::setprecision(12) << time;
-    for (const auto &v : values)
-      file << ',' << v.second;
+    file << step << ',' << std::setprecision(12) << time << ',' << dt;
+    for (std::size_t i = 0; i < values.size(); ++i)
+      if (values[i].kind == MonitoredValue::Kind::counter)
+        {
+          file << ',' << values[i].value - previous_counts[i];
+          previous_counts[i] = values[i].value;
+        }
+      else
+        file << ',' << values[i].value;
     file << std::endl;
   }
 } // namespace ember

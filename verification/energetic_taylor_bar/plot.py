@@ -23,7 +23,8 @@ root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 
 def load(directory):
     with open(os.path.join(directory, "time_series.csv")) as f:
-        rows = list(csv.DictReader(f))
+        # Columns are "name [unit]": keyed by name.
+        rows = [{k.split(" [")[0]: v for k, v in row.items()} for row in csv.DictReader(f)]
     with open(os.path.join(directory, "summary.json")) as f:
         summary = json.load(f)
     return rows, summary

@@ -62,7 +62,8 @@ def centre_lift_off(out):
     if not os.path.exists(path):
         return None
     with open(path) as f:
-        rows = list(csv.DictReader(f))
+        # Columns are "name [unit]": keyed by name.
+        rows = [{k.split(" [")[0]: v for k, v in row.items()} for row in csv.DictReader(f)]
     return max((float(row["u_y(p1)"]) for row in rows if row.get("u_y(p1)")), default=None)
 
 

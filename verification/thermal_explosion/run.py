@@ -53,7 +53,8 @@ def run(name, scene, settings, ranks=1):
 
 def history(out, column="T(p1)"):
     with open(os.path.join(out, "time_series.csv")) as f:
-        rows = list(csv.DictReader(f))
+        # Columns are "name [unit]": keyed by name.
+        rows = [{k.split(" [")[0]: v for k, v in row.items()} for row in csv.DictReader(f)]
     return [float(r["time"]) for r in rows], [float(r[column]) for r in rows]
 
 

@@ -86,7 +86,7 @@ namespace ember
     describe_step() const = 0;
 
     /** Monitored values for the time series, the same on every rank. */
-    virtual std::vector<std::pair<std::string, double>>
+    virtual std::vector<MonitoredValue>
     monitored_values() const
     {
       return {};

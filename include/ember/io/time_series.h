@@ -2,6 +2,8 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <ember/io/monitored_value.h>
+
 #include <fstream>
 #include <string>
 #include <utility>
@@ -12,9 +14,11 @@ namespace ember
   class Scene;
 
   /**
-   * time_series.csv: one row per recorded step with the time and every
-   * monitored value of the enabled physics (point values, minimum, maximum,
-   * mean). The header is written with the first row, from its names.
+   * time_series.csv, the statistics file: one row per recorded step with the
+   * time, the step size and every monitored value of the enabled physics
+   * (point values, minimum, maximum, mean; counters as the count since the
+   * previous row). The header, written with the first row, gives each
+   * column's unit: "time [s]", "kinetic_energy [J]".
    */
   class TimeSeries
   {
@@ -29,13 +33,16 @@ namespace ember
     bool
     wanted(unsigned int step) const;
 
+    /** The row of step @p step, at @p time after a step of @p dt (0 for the initial row). */
     void
-    add(unsigned int step, double time, const std::vector<std::pair<std::string, double>> &values);
+    add(unsigned int step, double time, double dt, const std::vector<MonitoredValue> &values);
 
   private:
     unsigned int  interval;
     bool          writer;
     std::string   filename;
     std::ofstream file;
+    /** The counters' values at the previous row. */
+    std::vector<double> previous_counts;
   };
 } // namespace ember

@@ -6,6 +6,7 @@
 #include <deal.II/numerics/data_out.h>
 
 #include <ember/base/json_writer.h>
+#include <ember/io/monitored_value.h>
 #include <ember/verification/error_norms.h>
 
 #include <set>
@@ -181,11 +182,11 @@ namespace ember
     {}
 
     /**
-     * Monitored values for the time series: name and value pairs, the same
-     * on every rank (values at the @p probes, null without a mesh basis, and
-     * field statistics).
+     * Monitored values for the time series, with their units, the same on
+     * every rank (values at the @p probes, null without a mesh basis, field
+     * statistics, and counters of the work done: sub-steps, iterations).
      */
-    virtual std::vector<std::pair<std::string, double>>
+    virtual std::vector<MonitoredValue>
     monitored_values(const Probes<dim> * /*probes*/) const
     {
       return {};

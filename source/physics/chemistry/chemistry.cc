@@ -478,17 +478,18 @@ namespace ember
   }
 
   template <int dim>
-  std::vector<std::pair<std::string, double>>
+  std::vector<MonitoredValue>
   Chemistry<dim>::monitored_values(const Probes<dim> *) const
   {
-    std::vector<std::pair<std::string, double>> values;
+    std::vector<MonitoredValue> values;
     if (uniform)
       {
-        values.emplace_back("T", state.temperature(0));
-        values.emplace_back("lambda", state.mass_fraction(0, 0));
+        values.emplace_back("T", state.temperature(0), "K");
+        values.emplace_back("lambda", state.mass_fraction(0, 0), "1");
         if (state.n_species() > 1)
           for (unsigned int s = 1; s < state.n_species(); ++s)
-            values.emplace_back("Y(" + model.species_names()[s] + ")", state.mass_fraction(0, s));
+            values.emplace_back("Y(" + model.species_names()[s] + ")", state.mass_fraction(0, s), "1");
+        add_integrator_steps(values);
         return values;
       }
     const MPI_Comm comm       = context.domain.communicator();
@@ -502,11 +503,23 @@ namespace ember
         volume += weights[p];
       }
     if (temperature == nullptr)
-      values.emplace_back("T_max", dealii::Utilities::MPI::max(T_max, comm));
-    values.emplace_back("lambda_min", dealii::Utilities::MPI::min(lambda_min, comm));
+      values.emplace_back("T_max", dealii::Utilities::MPI::max(T_max, comm), "K");
+    values.emplace_back("lambda_min", dealii::Utilities::MPI::min(lambda_min, comm), "1");
     values.emplace_back("lambda_mean",
-                        dealii::Utilities::MPI::sum(integral, comm) / dealii::Utilities::MPI::sum(volume, comm));
+                        dealii::Utilities::MPI::sum(integral, comm) / dealii::Utilities::MPI::sum(volume, comm), "1");
+    add_integrator_steps(values);
     return values;
+  }
+
+  template <int dim>
+  void
+  Chemistry<dim>::add_integrator_steps(std::vector<MonitoredValue> &values) const
+  {
+    // Steps of ARKODE (or backward Euler) summed over the points' batches and
+    // the ranks; always a column, 0 while a monolithic coupling integrates the points.
+    values.emplace_back("chemistry_integrator_steps",
+                        double(reactors->statistics().sum(context.domain.communicator()).steps), "1",
+                        MonitoredValue::Kind::counter);
   }
 
   template <int dim>

@@ -653,15 +653,15 @@ namespace ember
   }
 
   template <int dim>
-  std::vector<std::pair<std::string, double>>
+  std::vector<MonitoredValue>
   HeatConduction<dim>::monitored_values(const Probes<dim> *probes) const
   {
-    std::vector<std::pair<std::string, double>> values;
+    std::vector<MonitoredValue> values;
     if (probes != nullptr)
       {
         const auto at_probes = probes->field_values(temperature->coefficients());
         for (unsigned int p = 0; p < at_probes.size(); ++p)
-          values.emplace_back("T(p" + std::to_string(p + 1) + ")", at_probes[p]);
+          values.emplace_back("T(p" + std::to_string(p + 1) + ")", at_probes[p], "K");
       }
 
     // Statistics of the reconstructed field over the quadrature points.
@@ -684,9 +684,11 @@ namespace ember
             }
         }
     const MPI_Comm comm = context.domain.communicator();
-    values.emplace_back("T_min", dealii::Utilities::MPI::min(minimum, comm));
-    values.emplace_back("T_max", dealii::Utilities::MPI::max(maximum, comm));
-    values.emplace_back("T_mean", dealii::Utilities::MPI::sum(integral, comm) / dealii::Utilities::MPI::sum(volume, comm));
+    values.emplace_back("T_min", dealii::Utilities::MPI::min(minimum, comm), "K");
+    values.emplace_back("T_max", dealii::Utilities::MPI::max(maximum, comm), "K");
+    values.emplace_back("T_mean", dealii::Utilities::MPI::sum(integral, comm) / dealii::Utilities::MPI::sum(volume, comm),
+                        "K");
+    values.emplace_back("heat_linear_iterations", double(linear_iterations), "1", MonitoredValue::Kind::counter);
     return values;
   }
 

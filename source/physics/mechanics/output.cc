@@ -174,10 +174,10 @@ namespace ember
   }
 
   template <int dim>
-  std::vector<std::pair<std::string, double>>
+  std::vector<MonitoredValue>
   Mechanics<dim>::monitored_values(const Probes<dim> *probes) const
   {
-    std::vector<std::pair<std::string, double>> values;
+    std::vector<MonitoredValue> values;
     last_output_time = time_now;
     if (probes != nullptr && probes->size() > 0)
       {
@@ -198,17 +198,20 @@ namespace ember
           {
             for (unsigned int c = 0; c < dim; ++c)
               values.emplace_back(std::string("u_") + component_names[c] + "(p" + std::to_string(p + 1) + ")",
-                                  u_at[c][p]);
+                                  u_at[c][p], "m");
             if (plastic)
-              values.emplace_back("eps_p(p" + std::to_string(p + 1) + ")", eps_p[p]);
+              values.emplace_back("eps_p(p" + std::to_string(p + 1) + ")", eps_p[p], "1");
           }
       }
-    values.emplace_back("kinetic_energy", energy.kinetic);
-    values.emplace_back("stored_energy", energy.stored);
-    values.emplace_back("dissipated_energy", energy.dissipated);
-    values.emplace_back("external_work", energy.external_work);
-    values.emplace_back("energy_balance_error", energy.relative_balance_error());
-    values.emplace_back("max_plastic_strain", max_plastic_strain);
+    // Plane strain: a slice of unit thickness.
+    const std::string joule = geometry == MechanicsGeometry::plane_strain ? "J/m" : "J";
+    values.emplace_back("kinetic_energy", energy.kinetic, joule);
+    values.emplace_back("stored_energy", energy.stored, joule);
+    values.emplace_back("dissipated_energy", energy.dissipated, joule);
+    values.emplace_back("external_work", energy.external_work, joule);
+    values.emplace_back("energy_balance_error", energy.relative_balance_error(), "1");
+    values.emplace_back("max_plastic_strain", max_plastic_strain, "1");
+    values.emplace_back("mechanics_substeps", double(n_substeps), "1", MonitoredValue::Kind::counter);
     return values;
   }
 
@@ -261,7 +264,7 @@ namespace ember
   template std::pair<dealii::Point<dim>, dealii::Tensor<1, dim>> Mechanics<dim>::impact_axis() const;             \
   template std::pair<dealii::Point<dim>, dealii::Tensor<1, dim>> Mechanics<dim>::boundary_plane(                 \
     dealii::types::boundary_id) const;                                                                            \
-  template std::vector<std::pair<std::string, double>> Mechanics<dim>::monitored_values(const Probes<dim> *) const; \
+  template std::vector<MonitoredValue> Mechanics<dim>::monitored_values(const Probes<dim> *) const; \
   template void Mechanics<dim>::write_results(JsonValue &) const;
 
   EMBER_INSTANTIATE_OUTPUT(2)

@@ -76,8 +76,11 @@ namespace ember
     wants_to_stop() const override;
     dealii::types::global_dof_index
     n_unknowns() const override;
-    std::vector<std::pair<std::string, double>>
+    std::vector<MonitoredValue>
     monitored_values(const Probes<dim> *probes) const override;
+    /** The step counter of the points' integrator (a time-series counter). */
+    void
+    add_integrator_steps(std::vector<MonitoredValue> &values) const;
     void
     write_results(JsonValue &results) const override;
 

@@ -81,7 +81,7 @@ namespace ember
     add_output(dealii::DataOut<dim> &data_out) const override;
     void
     write_particle_output(const std::string &directory, unsigned int index) const override;
-    std::vector<std::pair<std::string, double>>
+    std::vector<MonitoredValue>
     monitored_values(const Probes<dim> *probes) const override;
     ErrorNorms
     compute_errors(const dealii::Function<dim> &exact, double time) const override;
