@@ -231,7 +231,7 @@ namespace ember
     if (!settings.writes_output)
       return;
     dealii::TimerOutput::Scope scope(timer, "output");
-    output->write(*mesh, physics, time, index);
+    output->write(*mesh, discretization->is_built() ? &discretization->basis() : nullptr, physics, time, index);
   }
 
   template <int dim>

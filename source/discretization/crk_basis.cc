@@ -7,6 +7,7 @@
 #include <ember/base/scene.h>
 #include <ember/discretization/crk_basis.h>
 #include <ember/geometry/domain.h>
+#include <ember/io/particle_output.h>
 
 #include <algorithm>
 #include <cmath>
@@ -614,93 +615,69 @@ namespace ember
 
   template <int dim>
   void
-  CRKBasis<dim>::write_particles(const std::string &                       directory,
-                                 const unsigned int                        index,
-                                 const dealii::PETScWrappers::MPI::Vector &coefficients,
-                                 const std::string &                       name) const
+  CRKBasis<dim>::add_particles(ParticleOutput<dim> &out, const typename Basis<dim>::NamedCoefficients &fields) const
   {
-    // u^h at each owned particle, evaluated in an owned cell containing it.
-    const MPI_Comm               comm = domain.communicator();
-    const unsigned int           rank = dealii::Utilities::MPI::this_mpi_process(comm);
+    // u^h at each owned particle, evaluated in an owned cell containing it
+    // (NaN where none does: a particle outside this rank's cells).
+    const unsigned int            rank = dealii::Utilities::MPI::this_mpi_process(domain.communicator());
     dealii::GridTools::Cache<dim> cache(domain.triangulation(), mapping);
-    std::vector<unsigned int>     ids;
-    std::vector<double>           u;
-    ShapeData<dim>                data;
+    std::vector<dealii::Point<dim>> positions;
+    std::vector<std::vector<double>> reconstructed(fields.size()), coefficient(fields.size());
+    std::vector<double>              volume, support, id;
+    ShapeData<dim>                   data;
     typename dealii::Triangulation<dim>::active_cell_iterator hint;
     for (const auto I : owned)
       {
-        double value = std::numeric_limits<double>::quiet_NaN();
-        const auto first = dealii::GridTools::find_active_cell_around_point(cache, cloud->position(I), hint);
-        std::vector<std::pair<typename dealii::Triangulation<dim>::active_cell_iterator, dealii::Point<dim>>> found;
-        if (first.first.state() == dealii::IteratorState::valid)
-          for (const auto &candidate : dealii::GridTools::find_all_active_cells_around_point(
-                 mapping, domain.triangulation(), cloud->position(I), 1e-10, first))
-            if (candidate.first->is_locally_owned())
-              found.push_back(candidate);
-        if (!found.empty())
+        const bool found = shapes_at_particle(cache, I, hint, data);
+        for (unsigned int f = 0; f < fields.size(); ++f)
           {
-            hint = found.front().first;
-            const std::vector<dealii::Point<dim>> unit_point(1, found.front().second);
-            reinit(found.front().first, dealii::Quadrature<dim>(unit_point, std::vector<double>(1, 1.0)), data);
-            value = 0;
-            for (unsigned int i = 0; i < data.n_dofs(); ++i)
-              value += coefficients(data.dof_indices[i]) * data.values(i, 0);
+            double value = std::numeric_limits<double>::quiet_NaN();
+            if (found)
+              {
+                value = 0;
+                for (unsigned int i = 0; i < data.n_dofs(); ++i)
+                  value += (*fields[f].second)(data.dof_indices[i]) * data.values(i, 0);
+              }
+            reconstructed[f].push_back(value);
+            coefficient[f].push_back((*fields[f].second)(I));
           }
-        ids.push_back(I);
-        u.push_back(value);
+        positions.push_back(cloud->position(I));
+        volume.push_back(cloud->volume(I));
+        support.push_back(cloud->support(I));
+        id.push_back(I);
       }
-
-    const std::string piece = "particles_" + dealii::Utilities::int_to_string(index, 4) + "." +
-                              dealii::Utilities::int_to_string(rank, 4) + ".vtu";
-    std::ofstream out(directory + "/" + piece);
-    out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\">\n"
-        << "<UnstructuredGrid><Piece NumberOfPoints=\"" << ids.size() << "\" NumberOfCells=\""
-        << ids.size() << "\">\n<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-    out.precision(12);
-    for (const unsigned int I : ids)
+    out.set_positions(positions);
+    for (unsigned int f = 0; f < fields.size(); ++f)
       {
-        for (unsigned int d = 0; d < 3; ++d)
-          out << (d < dim ? cloud->position(I)[d] : 0.0) << ' ';
-        out << '\n';
+        out.add_field(fields[f].first, reconstructed[f]);
+        out.add_field(fields[f].first + "_coefficient", coefficient[f]);
       }
-    out << "</DataArray></Points>\n<Cells><DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n";
-    for (unsigned int k = 0; k < ids.size(); ++k)
-      out << k << ' ';
-    out << "\n</DataArray><DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">\n";
-    for (unsigned int k = 0; k < ids.size(); ++k)
-      out << k + 1 << ' ';
-    out << "\n</DataArray><DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
-    for (unsigned int k = 0; k < ids.size(); ++k)
-      out << "1 ";
-    out << "\n</DataArray></Cells>\n<PointData Scalars=\"" << name << "\">\n";
-    auto array = [&](const std::string &label, auto value_of) {
-      out << "<DataArray type=\"Float64\" Name=\"" << label << "\" format=\"ascii\">\n";
-      for (unsigned int k = 0; k < ids.size(); ++k)
-        out << value_of(k) << ' ';
-      out << "\n</DataArray>\n";
-    };
-    array(name, [&](unsigned int k) { return u[k]; });
-    array(name + "_coefficient", [&](unsigned int k) { return double(coefficients(ids[k])); });
-    array("volume", [&](unsigned int k) { return cloud->volume(ids[k]); });
-    array("support", [&](unsigned int k) { return cloud->support(ids[k]); });
-    array("id", [&](unsigned int k) { return double(ids[k]); });
-    array("rank", [&](unsigned int) { return double(rank); });
-    out << "</PointData>\n</Piece></UnstructuredGrid>\n</VTKFile>\n";
+    out.add_field("volume", volume);
+    out.add_field("support", support);
+    out.add_field("id", id);
+    out.add_field("rank", std::vector<double>(positions.size(), rank));
+  }
 
-    if (rank == 0)
-      {
-        std::ofstream record(directory + "/particles_" + dealii::Utilities::int_to_string(index, 4) + ".pvtu");
-        record << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PUnstructuredGrid\" version=\"0.1\">\n"
-               << "<PUnstructuredGrid GhostLevel=\"0\">\n<PPointData Scalars=\"" << name << "\">\n";
-        for (const std::string &label :
-             {name, name + "_coefficient", std::string("volume"), std::string("support"), std::string("id"), std::string("rank")})
-          record << "<PDataArray type=\"Float64\" Name=\"" << label << "\"/>\n";
-        record << "</PPointData>\n<PPoints><PDataArray type=\"Float64\" NumberOfComponents=\"3\"/></PPoints>\n";
-        for (unsigned int r = 0; r < dealii::Utilities::MPI::n_mpi_processes(comm); ++r)
-          record << "<Piece Source=\"particles_" << dealii::Utilities::int_to_string(index, 4) << "."
-                 << dealii::Utilities::int_to_string(r, 4) << ".vtu\"/>\n";
-        record << "</PUnstructuredGrid>\n</VTKFile>\n";
-      }
+  template <int dim>
+  bool
+  CRKBasis<dim>::shapes_at_particle(const dealii::GridTools::Cache<dim> &                        cache,
+                                    const unsigned int                                           I,
+                                    typename dealii::Triangulation<dim>::active_cell_iterator &hint,
+                                    ShapeData<dim> &                                             data) const
+  {
+    const auto first = dealii::GridTools::find_active_cell_around_point(cache, cloud->position(I), hint);
+    if (first.first.state() != dealii::IteratorState::valid)
+      return false;
+    for (const auto &candidate : dealii::GridTools::find_all_active_cells_around_point(
+           mapping, domain.triangulation(), cloud->position(I), 1e-10, first))
+      if (candidate.first->is_locally_owned())
+        {
+          hint = candidate.first;
+          const std::vector<dealii::Point<dim>> unit_point(1, candidate.second);
+          reinit(candidate.first, dealii::Quadrature<dim>(unit_point, std::vector<double>(1, 1.0)), data);
+          return true;
+        }
+    return false;
   }
 
   template <int dim>

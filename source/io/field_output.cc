@@ -4,7 +4,9 @@
 #include <ember/base/patterns.h>
 #include <ember/base/scene.h>
 #include <ember/geometry/domain.h>
+#include <ember/discretization/basis.h>
 #include <ember/io/field_output.h>
+#include <ember/io/particle_output.h>
 #include <ember/physics/physics.h>
 
 #include <algorithm>
@@ -52,6 +54,7 @@ namespace ember
   template <int dim>
   void
   FieldOutput<dim>::write(const Domain<dim> &                               domain,
+                          const Basis<dim> *                                basis,
                           const std::vector<std::unique_ptr<Physics<dim>>> &physics,
                           const double                                      time,
                           const unsigned int                                index)
@@ -62,10 +65,9 @@ namespace ember
     dealii::DataOut<dim> data_out;
     data_out.attach_triangulation(domain.triangulation());
     for (const auto &p : physics)
-      {
-        p->add_output(data_out);
-        p->write_particle_output(directory, index);
-      }
+      p->add_output(data_out);
+    if (basis != nullptr)
+      write_particles(*basis, physics, time, index, comm);
 
     // Which rank owns each cell, for looking at the partition.
     dealii::Vector<float> subdomain(domain.triangulation().n_active_cells());
@@ -97,6 +99,29 @@ namespace ember
         data_out.write_hdf5_parallel(filter, directory + "/" + h5, comm);
         xdmf_entries.push_back(data_out.create_xdmf_entry(filter, h5, time, comm));
         data_out.write_xdmf_file(xdmf_entries, directory + "/fields.xdmf", comm);
+      }
+  }
+
+  template <int dim>
+  void
+  FieldOutput<dim>::write_particles(const Basis<dim> &                                basis,
+                                    const std::vector<std::unique_ptr<Physics<dim>>> &physics,
+                                    const double                                      time,
+                                    const unsigned int                                index,
+                                    MPI_Comm                                          comm)
+  {
+    typename Basis<dim>::NamedCoefficients fields;
+    for (const auto &p : physics)
+      p->add_particle_fields(fields);
+    ParticleOutput<dim> particles;
+    basis.add_particles(particles, fields);
+    if (!particles.has_particles())
+      return;
+    particle_records.emplace_back(time, particles.write(directory, index, time, comm));
+    if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
+      {
+        std::ofstream pvd(directory + "/particles.pvd");
+        dealii::DataOutBase::write_pvd_record(pvd, particle_records);
       }
   }
 

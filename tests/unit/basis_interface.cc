@@ -19,6 +19,7 @@
 #include <ember/base/scene.h>
 #include <ember/discretization/basis.h>
 #include <ember/geometry/domain.h>
+#include <ember/io/particle_output.h>
 #include <ember/simulation.h>
 #include <ember/simulation/parameters.h>
 
@@ -132,6 +133,19 @@ check_basis(const std::string &generator,
   };
   if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
     std::cout << dim << "d " << generator << label << ", " << basis->description() << ":\n";
+  // The particle view of a field (CRK): every particle written once, u^h
+  // reproducing the linear field at each; a mesh basis has none.
+  ParticleOutput<dim> particles;
+  basis->add_particles(particles, {{"u", &ghosted}});
+  double particle_error = 0, n_particles = 0;
+  if (particles.has_particles())
+    {
+      const auto &u = particles.field("u");
+      for (unsigned int k = 0; k < u.size(); ++k)
+        particle_error = std::max(particle_error, std::abs(u[k] - linear.value(particles.particle_positions()[k], 0)));
+      n_particles = u.size();
+    }
+
   report("max |sum_i phi_i - 1|", unity, true);
   report("max |sum_i grad phi_i|", gradient_sum, true);
   report("max |u_h - u| (linear u)", value_error, true);
@@ -139,6 +153,8 @@ check_basis(const std::string &generator,
   report("max ||n| - 1| on faces", normal_error, true);
   report("min n . (x - cell centre) > 0", dealii::Utilities::MPI::min(outward, comm) > 0 ? 1.0 : 0.0, true);
   report("sum of JxW (domain measure)", measure, false);
+  report("particles written (0: a mesh basis)", n_particles, false);
+  report("max |u_h - u| at the particles", particle_error, true);
   report("max |int grad~v_i - int_G v_i n|", identity_error, true);
 }
 

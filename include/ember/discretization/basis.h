@@ -13,12 +13,16 @@
 #include <memory>
 #include <set>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace ember
 {
   class Scene;
   template <int dim>
   class Domain;
+  template <int dim>
+  class ParticleOutput;
 
   /**
    * A scalar basis over the domain's mesh and quadrature: finite elements
@@ -90,15 +94,16 @@ namespace ember
       return false;
     }
 
+    /** Named (ghosted) coefficient vectors: the fields physics show on particles. */
+    using NamedCoefficients = std::vector<std::pair<std::string, const dealii::PETScWrappers::MPI::Vector *>>;
+
     /**
-     * Write the basis' own view of the field, if it has one (CRK: the
-     * particle cloud with u^h at each particle) as output number @p index.
+     * The basis' own view of the fields, if it has one (CRK: the particles
+     * this rank owns, with u^h and the coefficient of each of @p fields, and
+     * their id, volume, support and rank); a mesh basis adds nothing.
      */
     virtual void
-    write_particles(const std::string & /*directory*/,
-                    unsigned int /*index*/,
-                    const dealii::PETScWrappers::MPI::Vector & /*coefficients*/,
-                    const std::string & /*name*/) const
+    add_particles(ParticleOutput<dim> & /*out*/, const NamedCoefficients & /*fields*/) const
     {}
 
     /**

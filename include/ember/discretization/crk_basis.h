@@ -6,6 +6,7 @@
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping_q.h>
 #include <deal.II/fe/mapping_q_cache.h>
+#include <deal.II/grid/grid_tools_cache.h>
 
 #include <ember/discretization/basis.h>
 #include <ember/discretization/fe_values_cache.h>
@@ -78,10 +79,7 @@ namespace ember
                   const dealii::PETScWrappers::MPI::Vector &coefficients,
                   const std::string &                       name) const override;
     void
-    write_particles(const std::string &                       directory,
-                    unsigned int                              index,
-                    const dealii::PETScWrappers::MPI::Vector &coefficients,
-                    const std::string &                       name) const override;
+    add_particles(ParticleOutput<dim> &out, const typename Basis<dim>::NamedCoefficients &fields) const override;
     const dealii::Quadrature<dim> &
     cell_quadrature() const override;
     std::vector<unsigned int>
@@ -95,6 +93,12 @@ namespace ember
     memory_consumption() const;
 
   private:
+    /** Shape data at particle @p I in an owned cell around it (false: no owned cell holds it). */
+    bool
+    shapes_at_particle(const dealii::GridTools::Cache<dim> &                        cache,
+                       unsigned int                                                 I,
+                       typename dealii::Triangulation<dim>::active_cell_iterator &hint,
+                       ShapeData<dim> &                                             data) const;
     const Domain<dim> &                  domain;
     std::string                          distance_type;
     /** Pairs of particles at the same place (the two faces of a crack). */

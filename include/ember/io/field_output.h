@@ -15,11 +15,14 @@ namespace ember
   class Domain;
   template <int dim>
   class Physics;
+  template <int dim>
+  class Basis;
 
   /**
    * Field output of the enabled physics: parallel VTU with a PVTU record
    * (and a .pvd collection over time), and/or XDMF + HDF5. Each physics adds
-   * its own fields; nothing else is written.
+   * its own fields; nothing else is written. A basis with particles (CRK)
+   * also shows the fields on them: particles_NNNN.pvtu, particles.pvd.
    */
   template <int dim>
   class FieldOutput
@@ -30,9 +33,10 @@ namespace ember
 
     FieldOutput(const Scene &scene, const std::string &directory);
 
-    /** Write the fields of @p physics at @p time as output number @p index. */
+    /** Write the fields of @p physics at @p time as output number @p index (@p basis: null without one). */
     void
     write(const Domain<dim> &                               domain,
+          const Basis<dim> *                                basis,
           const std::vector<std::unique_ptr<Physics<dim>>> &physics,
           double                                            time,
           unsigned int                                      index);
@@ -42,6 +46,12 @@ namespace ember
     bool                                      vtu;
     bool                                      xdmf;
     std::vector<std::pair<double, std::string>> pvd_records;
+    std::vector<std::pair<double, std::string>> particle_records;
+
+    /** The particle view of the fields, if @p basis has particles. */
+    void
+    write_particles(const Basis<dim> &basis, const std::vector<std::unique_ptr<Physics<dim>>> &physics,
+                    double time, unsigned int index, MPI_Comm comm);
     std::vector<dealii::XDMFEntry>            xdmf_entries;
   };
 } // namespace ember

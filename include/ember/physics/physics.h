@@ -176,9 +176,12 @@ namespace ember
     add_output(dealii::DataOut<dim> & /*data_out*/) const
     {}
 
-    /** Write output that is not a mesh field (a particle cloud) as number @p index. */
+    /**
+     * Name this physics' fields in coefficient form (the basis shows them on
+     * its particles, if it has any: CRK), appended to @p fields.
+     */
     virtual void
-    write_particle_output(const std::string & /*directory*/, unsigned int /*index*/) const
+    add_particle_fields(std::vector<std::pair<std::string, const dealii::PETScWrappers::MPI::Vector *>> & /*fields*/) const
     {}
 
     /**

@@ -647,9 +647,10 @@ namespace ember
 
   template <int dim>
   void
-  HeatConduction<dim>::write_particle_output(const std::string &directory, const unsigned int index) const
+  HeatConduction<dim>::add_particle_fields(
+    std::vector<std::pair<std::string, const dealii::PETScWrappers::MPI::Vector *>> &fields) const
   {
-    context.discretization.basis().write_particles(directory, index, temperature->coefficients(), "temperature");
+    fields.emplace_back("temperature", &temperature->coefficients());
   }
 
   template <int dim>

@@ -45,22 +45,11 @@ namespace ember
 
   template <int dim>
   void
-  Mechanics<dim>::write_particle_output(const std::string &directory, const unsigned int index) const
+  Mechanics<dim>::add_particle_fields(
+    std::vector<std::pair<std::string, const dealii::PETScWrappers::MPI::Vector *>> &fields) const
   {
-    // The particle cloud with each displacement component (CRK only), one
-    // folder a component, since the basis writes one field a file.
-    if (basis().interpolates())
-      return;
-    const MPI_Comm comm = context.domain.communicator();
     for (unsigned int c = 0; c < dim; ++c)
-      {
-        const std::string name   = std::string("displacement_") + component_names[c];
-        const std::string folder = directory + "/particles_" + name;
-        if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
-          std::filesystem::create_directories(folder);
-        MPI_Barrier(comm);
-        basis().write_particles(folder, index, displacement[c], name);
-      }
+      fields.emplace_back(std::string("displacement_") + component_names[c], &displacement[c]);
   }
 
   template <int dim>
@@ -259,7 +248,8 @@ namespace ember
 
 #define EMBER_INSTANTIATE_OUTPUT(dim)                                                                            \
   template void Mechanics<dim>::add_output(dealii::DataOut<dim> &) const;                                        \
-  template void Mechanics<dim>::write_particle_output(const std::string &, unsigned int) const;                  \
+  template void Mechanics<dim>::add_particle_fields(                                                             \
+    std::vector<std::pair<std::string, const dealii::PETScWrappers::MPI::Vector *>> &) const;                  \
   template void Mechanics<dim>::deformed_extent(double &, double &) const;                                       \
   template std::pair<dealii::Point<dim>, dealii::Tensor<1, dim>> Mechanics<dim>::impact_axis() const;             \
   template std::pair<dealii::Point<dim>, dealii::Tensor<1, dim>> Mechanics<dim>::boundary_plane(                 \

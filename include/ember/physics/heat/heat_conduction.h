@@ -80,7 +80,8 @@ namespace ember
     void
     add_output(dealii::DataOut<dim> &data_out) const override;
     void
-    write_particle_output(const std::string &directory, unsigned int index) const override;
+    add_particle_fields(
+      std::vector<std::pair<std::string, const dealii::PETScWrappers::MPI::Vector *>> &fields) const override;
     std::vector<MonitoredValue>
     monitored_values(const Probes<dim> *probes) const override;
     ErrorNorms
