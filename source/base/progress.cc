@@ -1,5 +1,6 @@
 #include <ember/base/progress.h>
 
+#include <algorithm>
 #include <cstdio>
 
 namespace ember
@@ -43,6 +44,49 @@ namespace ember
                   100 * fraction,
                   elapsed,
                   eta);
+    out << line << std::endl;
+  }
+
+  StudyProgress::StudyProgress(std::ostream &     out,
+                               const bool         enabled,
+                               std::string        run_name,
+                               const unsigned int n_runs,
+                               const double       first_growth)
+    : out(out)
+    , enabled(enabled)
+    , run_name(std::move(run_name))
+    , n_runs(n_runs)
+    , first_growth(first_growth)
+  {}
+
+  double
+  StudyProgress::time_left(const unsigned int k, const unsigned int n, const double last, const double growth)
+  {
+    double left = 0, cost = last;
+    for (unsigned int j = k + 1; j <= n; ++j)
+      left += (cost *= growth);
+    return left;
+  }
+
+  void
+  StudyProgress::finished(const unsigned int k, const double seconds)
+  {
+    elapsed += seconds;
+    // A run faster than the one before (caches warming up) is no reason to expect the rest to shrink.
+    const double growth = previous > 0 ? std::max(1.0, std::min(seconds / previous, 64.0)) : first_growth;
+    previous            = seconds;
+    if (!enabled)
+      return;
+    char line[200];
+    std::snprintf(line,
+                  sizeof(line),
+                  "  %u of %u %s done: the last took %.1f s (elapsed %.1f s, about %.1f s left)",
+                  k,
+                  std::max(n_runs, k),
+                  run_name.c_str(),
+                  seconds,
+                  elapsed,
+                  time_left(k, std::max(n_runs, k), seconds, growth));
     out << line << std::endl;
   }
 } // namespace ember

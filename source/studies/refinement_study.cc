@@ -1,5 +1,6 @@
 #include <ember/base/function_expression.h>
 #include <ember/base/input_error.h>
+#include <ember/base/progress.h>
 #include <ember/base/scene.h>
 #include <ember/geometry/domain.h>
 #include <ember/simulation/run_report.h>
@@ -77,6 +78,13 @@ namespace ember
     ConvergenceStudy study(refine_time && !refine_mesh);
     JsonValue        results    = JsonValue::object();
     unsigned long    n_unknowns = 0;
+    // A refined mesh costs about 2^dim times more (and its steps shrink with it); a halved step 2.
+    StudyProgress progress(report.log().get_stream(),
+                           n_cycles > 1 && !options.deterministic && !options.quiet &&
+                             dealii::Utilities::MPI::this_mpi_process(comm) == 0,
+                           "cycles",
+                           n_cycles,
+                           refine_mesh ? std::pow(2.0, dim + (refine_time ? 1 : 0)) : 2.0);
     try
       {
         for (unsigned int cycle = 0; cycle < n_cycles; ++cycle)
@@ -114,6 +122,8 @@ namespace ember
                 n_unknowns = simulation.n_unknowns();
                 simulation.write_results(results);
               }
+            progress.finished(cycle + 1,
+                              std::chrono::duration<double>(std::chrono::steady_clock::now() - cycle_start).count());
           }
         if (exact)
           report_convergence(scene, study, options, dealii::Utilities::MPI::this_mpi_process(comm) == 0, report, results);

@@ -1,5 +1,6 @@
 #include <ember/base/input_error.h>
 #include <ember/base/json_writer.h>
+#include <ember/base/progress.h>
 #include <ember/base/scene.h>
 #include <ember/kinetics/frank_kamenetskii.h>
 #include <ember/kinetics/reaction_model.h>
@@ -10,9 +11,11 @@
 #include <ember/studies/transient_criticality_search.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 
 namespace ember
 {
@@ -77,6 +80,8 @@ namespace ember
       MaterialDescription material;
       std::string         directory;
       std::vector<Trial>  trials;
+      /** Each trial's time, and what is left: the two bracket trials and the bisection's count. */
+      std::unique_ptr<StudyProgress> progress;
 
       /** delta of the body at ambient temperature @p T. */
       double
@@ -161,6 +166,7 @@ namespace ember
       trial_options.quiet            = true;
 
       RunOutcome outcome;
+      const auto started = std::chrono::steady_clock::now();
       try
         {
           outcome = run_scene<dim>(trial_scene, trial_options, comm);
@@ -178,6 +184,7 @@ namespace ember
       trial.peak_temperature = peak != nullptr ? peak->as_number() : 0;
       trials.push_back(trial);
       log_trial(trial);
+      progress->finished(trials.size(), std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
       return trial.ignited;
     }
 
@@ -215,6 +222,9 @@ namespace ember
       double       low       = scene.get_double("Chemistry/Criticality/Lower");
       double       high      = scene.get_double("Chemistry/Criticality/Upper");
       const double tolerance = scene.get_double("Chemistry/Criticality/Relative tolerance");
+      const double halvings  = std::ceil(std::log2((high - low) / (tolerance * 0.5 * (low + high))));
+      progress               = std::make_unique<StudyProgress>(std::cout, root && !options.deterministic, "trials (at most)",
+                                                 2 + static_cast<unsigned int>(std::max(halvings, 0.0)), 1.0);
       if (run_trial(low))
         scene.fail("Chemistry/Criticality/Lower",
                    "the body ignites at this bath temperature: the bracket must start below criticality");
