@@ -168,7 +168,7 @@ namespace ember
   void
   Simulation<dim>::run()
   {
-    output = std::make_unique<FieldOutput<dim>>(scene, directory);
+    output = std::make_unique<FieldOutput<dim>>(scene, directory, comm);
     series = std::make_unique<TimeSeries>(
       scene, directory + "/time_series.csv", dealii::Utilities::MPI::this_mpi_process(comm) == 0 && settings.writes_output);
     time  = scene.get_double("Time/Start time");

@@ -25,9 +25,12 @@ namespace ember
                       "Folder for the run's results; empty: output/<scene name> in the current "
                       "folder. The command line's --output-dir takes precedence.");
     prm.declare_entry("Formats",
-                      "vtu",
-                      dealii::Patterns::MultipleSelection("vtu|xdmf|none"),
-                      "Field output formats: vtu (parallel VTU + PVTU + PVD), xdmf (XDMF + HDF5), none.");
+                      "auto",
+                      dealii::Patterns::MultipleSelection("auto|vtu|xdmf|none"),
+                      "Field output formats: vtu (parallel VTU + PVTU + PVD: one file a rank and step), "
+                      "xdmf (XDMF + HDF5: one file a step, written in parallel), none; auto: xdmf for "
+                      "3d or parallel runs, vtu for 2d on one rank. Particles (CRK) are written as VTU "
+                      "whenever fields are.");
     prm.declare_entry("Interval",
                       "0",
                       dealii::Patterns::Integer(0),
@@ -43,12 +46,24 @@ namespace ember
   }
 
   template <int dim>
-  FieldOutput<dim>::FieldOutput(const Scene &scene, const std::string &directory)
+  FieldOutput<dim>::FieldOutput(const Scene &scene, const std::string &directory, MPI_Comm comm)
     : directory(directory)
   {
     const auto formats = scene.get_list("Output/Formats");
-    vtu                = std::find(formats.begin(), formats.end(), "vtu") != formats.end();
-    xdmf               = std::find(formats.begin(), formats.end(), "xdmf") != formats.end();
+    const auto chosen  = [&](const char *format) {
+      return std::find(formats.begin(), formats.end(), format) != formats.end();
+    };
+    if ((chosen("auto") || chosen("none")) && formats.size() > 1)
+      scene.fail("Output/Formats", "auto and none stand alone; list vtu and xdmf to have both");
+    if (chosen("auto"))
+      {
+        // Large runs: one HDF5 file a step instead of a VTU file a rank and step.
+        xdmf = dim == 3 || dealii::Utilities::MPI::n_mpi_processes(comm) > 1;
+        vtu  = !xdmf;
+        return;
+      }
+    vtu  = chosen("vtu");
+    xdmf = chosen("xdmf");
   }
 
   template <int dim>

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <deal.II/base/data_out_base.h>
+#include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
 
 #include <memory>
@@ -31,7 +32,8 @@ namespace ember
     static void
     declare_parameters(dealii::ParameterHandler &prm);
 
-    FieldOutput(const Scene &scene, const std::string &directory);
+    /** The formats of Output/Formats; auto decides by dimension and the ranks of @p comm. */
+    FieldOutput(const Scene &scene, const std::string &directory, MPI_Comm comm);
 
     /** Write the fields of @p physics at @p time as output number @p index (@p basis: null without one). */
     void
