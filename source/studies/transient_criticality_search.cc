@@ -184,7 +184,8 @@ namespace ember
       trial.peak_temperature = peak != nullptr ? peak->as_number() : 0;
       trials.push_back(trial);
       log_trial(trial);
-      progress->finished(trials.size(), std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+      progress->finished(trials.size(), seconds);
       return trial.ignited;
     }
 
@@ -223,8 +224,9 @@ namespace ember
       double       high      = scene.get_double("Chemistry/Criticality/Upper");
       const double tolerance = scene.get_double("Chemistry/Criticality/Relative tolerance");
       const double halvings  = std::ceil(std::log2((high - low) / (tolerance * 0.5 * (low + high))));
-      progress               = std::make_unique<StudyProgress>(std::cout, root && !options.deterministic, "trials (at most)",
-                                                 2 + static_cast<unsigned int>(std::max(halvings, 0.0)), 1.0);
+      const unsigned int most_trials = 2 + static_cast<unsigned int>(std::max(halvings, 0.0));
+      progress = std::make_unique<StudyProgress>(std::cout, root && !options.deterministic, "trials (at most)",
+                                                 most_trials, 1.0);
       if (run_trial(low))
         scene.fail("Chemistry/Criticality/Lower",
                    "the body ignites at this bath temperature: the bracket must start below criticality");

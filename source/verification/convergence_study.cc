@@ -205,8 +205,8 @@ namespace ember
         const ExpectedRate rate = parse_expected_rate(scene, item);
         const double       last = rates(rate.norm).back();
         const bool holds = rate.upper_bound ? last <= rate.target + tolerance : last >= rate.target - tolerance;
-        const std::string said = rate.norm + " rate " + number(last) + (rate.upper_bound ? ", at most " : ", at least ") +
-                                 number(rate.target) + " expected";
+        const std::string said = rate.norm + " rate " + number(last) +
+                                 (rate.upper_bound ? ", at most " : ", at least ") + number(rate.target) + " expected";
         const bool        beyond = rate.upper_bound ? last > rate.target : last < rate.target;
         const std::string margin = !holds ? " (tolerance " + number(tolerance) + ")" :
                                    beyond ? " (within the tolerance " + number(tolerance) + ")" :

@@ -181,7 +181,8 @@ namespace ember
      * its particles, if it has any: CRK), appended to @p fields.
      */
     virtual void
-    add_particle_fields(std::vector<std::pair<std::string, const dealii::PETScWrappers::MPI::Vector *>> & /*fields*/) const
+    add_particle_fields(
+      std::vector<std::pair<std::string, const dealii::PETScWrappers::MPI::Vector *>> & /*fields*/) const
     {}
 
     /**

@@ -687,8 +687,8 @@ namespace ember
     const MPI_Comm comm = context.domain.communicator();
     values.emplace_back("T_min", dealii::Utilities::MPI::min(minimum, comm), "K");
     values.emplace_back("T_max", dealii::Utilities::MPI::max(maximum, comm), "K");
-    values.emplace_back("T_mean", dealii::Utilities::MPI::sum(integral, comm) / dealii::Utilities::MPI::sum(volume, comm),
-                        "K");
+    const double mean = dealii::Utilities::MPI::sum(integral, comm) / dealii::Utilities::MPI::sum(volume, comm);
+    values.emplace_back("T_mean", mean, "K");
     values.emplace_back("heat_linear_iterations", double(linear_iterations), "1", MonitoredValue::Kind::counter);
     return values;
   }
