@@ -214,13 +214,15 @@ namespace ember
         // Mesh the script on rank 0, then every rank reads the same .msh.
         const std::string msh =
           work_directory + "/" + std::filesystem::path(file).stem().string() + ".msh";
-        int status = 0;
+        // Checked on every rank: a bad number must stop all of them, not
+        // leave the others waiting for rank 0's gmsh.
+        const std::string numbers = mesh_script_numbers(scene);
+        int               status  = 0;
         if (dealii::Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
           {
             std::filesystem::create_directories(work_directory);
-            const std::string command = "gmsh -" + std::to_string(dim) + " -format msh2 -v 1" +
-                                        mesh_script_numbers(scene) + " -o '" + msh + "' '" + file +
-                                        "' > '" + msh + ".log' 2>&1";
+            const std::string command = "gmsh -" + std::to_string(dim) + " -format msh2 -v 1" + numbers +
+                                        " -o '" + msh + "' '" + file + "' > '" + msh + ".log' 2>&1";
             status = std::system(command.c_str());
           }
         status = dealii::Utilities::MPI::broadcast(mpi_communicator, status, 0);
