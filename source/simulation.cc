@@ -255,7 +255,7 @@ namespace ember
     if (!settings.writes_output || !series->wanted(step))
       return;
     dealii::TimerOutput::Scope scope(timer, "output");
-    series->add(step, time, step == 0 ? 0.0 : last_dt, monitored_values());
+    series->add(step, time, last_dt, monitored_values());
   }
 
   template <int dim>

@@ -127,7 +127,7 @@ namespace ember
     std::unique_ptr<TimeSeries>                  series;
 
     double       time     = 0;
-    /** The size of the last step taken (time_series.csv). */
+    /** The size of the last step taken, 0 before the first (time_series.csv). */
     double       last_dt  = 0;
     unsigned int steps    = 0;
     bool         stopped  = false;

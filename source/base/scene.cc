@@ -91,18 +91,6 @@ namespace ember
       } leave{prm, sections.size()};
       return f(prm, name);
     }
-
-    /** Whether @p file holds nothing but blanks and '#' comments. */
-    bool
-    is_blank(const std::string &file)
-    {
-      std::ifstream in(file);
-      std::string   line;
-      while (std::getline(in, line))
-        if (!trim(line.substr(0, line.find('#'))).empty())
-          return false;
-      return true;
-    }
   } // namespace
 
   Scene::Scene(dealii::ParameterHandler &                             prm,
@@ -118,8 +106,7 @@ namespace ember
                     "cannot open scene file '" + scene_file +
                       "' (it does not exist or is not readable)");
     }
-    record_line_numbers();
-    require_input(!is_blank(scene_file),
+    require_input(record_line_numbers(),
                   "scene file '" + scene_file +
                     "' is empty (nothing but blanks and comments); a scene says at least what to simulate, "
                     "and the defaults alone are not a scene");
@@ -197,7 +184,7 @@ namespace ember
     return "";
   }
 
-  void
+  bool
   Scene::record_line_numbers()
   {
     // A light re-read of the file, only to know on which line each parameter
@@ -206,6 +193,7 @@ namespace ember
     std::vector<std::string> sections;
     std::string              line;
     unsigned int             line_number = 0;
+    bool                     has_content = false;
     while (std::getline(in, line))
       {
         ++line_number;
@@ -213,6 +201,7 @@ namespace ember
         if (hash != std::string::npos)
           line.erase(hash);
         line = trim(line);
+        has_content |= !line.empty();
         if (line.rfind("subsection", 0) == 0)
           sections.push_back(trim(line.substr(10)));
         else if (line == "end" && !sections.empty())
@@ -229,6 +218,7 @@ namespace ember
             path_at_line[line_number] = path;
           }
       }
+    return has_content;
   }
 
   const std::string &

@@ -615,7 +615,7 @@ namespace ember
 
   template <int dim>
   void
-  CRKBasis<dim>::add_particles(ParticleOutput<dim> &out, const typename Basis<dim>::NamedCoefficients &fields) const
+  CRKBasis<dim>::add_particles(ParticleOutput<dim> &out, const NamedCoefficients &fields) const
   {
     // u^h at each owned particle, evaluated in an owned cell containing it
     // (NaN where none does: a particle outside this rank's cells).

@@ -180,16 +180,7 @@ namespace ember
         const bool        good_name =
           !name.empty() && !std::isdigit(static_cast<unsigned char>(name[0])) &&
           std::all_of(name.begin(), name.end(), [](const char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
-        std::size_t end = 0;
-        try
-          {
-            std::stod(value, &end);
-          }
-        catch (const std::exception &)
-          {
-            end = 0;
-          }
-        if (!good_name || value.empty() || end != value.size())
+        if (!good_name || !dealii::Patterns::Double().match(value))
           scene.fail(parameter, "'" + pair + "' is not of the form name=number");
         options += " -setnumber " + name + " " + value;
       }

@@ -125,7 +125,7 @@ namespace ember
                                     const unsigned int                                index,
                                     MPI_Comm                                          comm)
   {
-    typename Basis<dim>::NamedCoefficients fields;
+    NamedCoefficients fields;
     for (const auto &p : physics)
       p->add_particle_fields(fields);
     ParticleOutput<dim> particles;

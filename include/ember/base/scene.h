@@ -109,7 +109,8 @@ namespace ember
     std::map<std::string, std::string> origin_of_path;
     std::map<unsigned long, std::string> path_at_line;
 
-    void
+    /** Note the line of each parameter set; false if the file holds nothing but blanks and comments. */
+    bool
     record_line_numbers();
     /** deal.II's message about the scene file, with the file, line, path and what is allowed. */
     std::string

@@ -9,6 +9,7 @@
 #include <deal.II/numerics/data_out.h>
 
 #include <ember/discretization/shape_data.h>
+#include <ember/io/particle_output.h>
 
 #include <memory>
 #include <set>
@@ -21,8 +22,6 @@ namespace ember
   class Scene;
   template <int dim>
   class Domain;
-  template <int dim>
-  class ParticleOutput;
 
   /**
    * A scalar basis over the domain's mesh and quadrature: finite elements
@@ -93,9 +92,6 @@ namespace ember
     {
       return false;
     }
-
-    /** Named (ghosted) coefficient vectors: the fields physics show on particles. */
-    using NamedCoefficients = std::vector<std::pair<std::string, const dealii::PETScWrappers::MPI::Vector *>>;
 
     /**
      * The basis' own view of the fields, if it has one (CRK: the particles

@@ -79,7 +79,7 @@ namespace ember
                   const dealii::PETScWrappers::MPI::Vector &coefficients,
                   const std::string &                       name) const override;
     void
-    add_particles(ParticleOutput<dim> &out, const typename Basis<dim>::NamedCoefficients &fields) const override;
+    add_particles(ParticleOutput<dim> &out, const NamedCoefficients &fields) const override;
     const dealii::Quadrature<dim> &
     cell_quadrature() const override;
     std::vector<unsigned int>

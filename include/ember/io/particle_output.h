@@ -3,12 +3,17 @@
 #include <deal.II/base/data_out_base.h>
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/point.h>
+#include <deal.II/lac/petsc_vector.h>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace ember
 {
+  /** Named (ghosted) coefficient vectors: the fields physics show on a basis' particles. */
+  using NamedCoefficients = std::vector<std::pair<std::string, const dealii::PETScWrappers::MPI::Vector *>>;
+
   /**
    * A particle cloud for deal.II's writers: each particle a patch of
    * dimension 0 with its scalar fields, written as compressed binary VTU

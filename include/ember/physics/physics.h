@@ -7,6 +7,7 @@
 
 #include <ember/base/json_writer.h>
 #include <ember/io/monitored_value.h>
+#include <ember/io/particle_output.h>
 #include <ember/verification/error_norms.h>
 
 #include <set>
@@ -181,8 +182,7 @@ namespace ember
      * its particles, if it has any: CRK), appended to @p fields.
      */
     virtual void
-    add_particle_fields(
-      std::vector<std::pair<std::string, const dealii::PETScWrappers::MPI::Vector *>> & /*fields*/) const
+    add_particle_fields(NamedCoefficients & /*fields*/) const
     {}
 
     /**

@@ -647,8 +647,7 @@ namespace ember
 
   template <int dim>
   void
-  HeatConduction<dim>::add_particle_fields(
-    std::vector<std::pair<std::string, const dealii::PETScWrappers::MPI::Vector *>> &fields) const
+  HeatConduction<dim>::add_particle_fields(NamedCoefficients &fields) const
   {
     fields.emplace_back("temperature", &temperature->coefficients());
   }

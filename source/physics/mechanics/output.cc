@@ -10,7 +10,6 @@
 #include <ember/physics/mechanics/mechanics.h>
 
 #include <algorithm>
-#include <filesystem>
 #include <limits>
 
 namespace ember
@@ -45,8 +44,7 @@ namespace ember
 
   template <int dim>
   void
-  Mechanics<dim>::add_particle_fields(
-    std::vector<std::pair<std::string, const dealii::PETScWrappers::MPI::Vector *>> &fields) const
+  Mechanics<dim>::add_particle_fields(NamedCoefficients &fields) const
   {
     for (unsigned int c = 0; c < dim; ++c)
       fields.emplace_back(std::string("displacement_") + component_names[c], &displacement[c]);
@@ -248,8 +246,7 @@ namespace ember
 
 #define EMBER_INSTANTIATE_OUTPUT(dim)                                                                            \
   template void Mechanics<dim>::add_output(dealii::DataOut<dim> &) const;                                        \
-  template void Mechanics<dim>::add_particle_fields(                                                             \
-    std::vector<std::pair<std::string, const dealii::PETScWrappers::MPI::Vector *>> &) const;                  \
+  template void Mechanics<dim>::add_particle_fields(NamedCoefficients &) const;                                 \
   template void Mechanics<dim>::deformed_extent(double &, double &) const;                                       \
   template std::pair<dealii::Point<dim>, dealii::Tensor<1, dim>> Mechanics<dim>::impact_axis() const;             \
   template std::pair<dealii::Point<dim>, dealii::Tensor<1, dim>> Mechanics<dim>::boundary_plane(                 \

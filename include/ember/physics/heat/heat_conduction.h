@@ -80,8 +80,7 @@ namespace ember
     void
     add_output(dealii::DataOut<dim> &data_out) const override;
     void
-    add_particle_fields(
-      std::vector<std::pair<std::string, const dealii::PETScWrappers::MPI::Vector *>> &fields) const override;
+    add_particle_fields(NamedCoefficients &fields) const override;
     std::vector<MonitoredValue>
     monitored_values(const Probes<dim> *probes) const override;
     ErrorNorms
