@@ -9,6 +9,10 @@
 ## CMakeLists calls ember_pickup_tests(... EXPECT_FAILURE) must fail: NAME.output holds
 ## the exit status and the one-line error on stderr.
 ##
+## Tests in a folder whose CMakeLists calls ember_pickup_tests(... RESTART) are restart
+## tests: NAME.prm runs whole and again from the checkpoint it left, and the two must
+## agree to 1e-12 (cmake/restart_check.py).
+##
 ## numdiff tolerances: relative 1e-6, absolute 1e-11 unless NAME.numdiff holds others.
 
 find_program(NUMDIFF_EXECUTABLE numdiff)
@@ -19,7 +23,7 @@ endif()
 set(EMBER_TEST_RUNNER ${CMAKE_SOURCE_DIR}/cmake/run_test.cmake)
 
 function(ember_pickup_tests label)
-  cmake_parse_arguments(ARG "EXPECT_FAILURE" "" "" ${ARGN})
+  cmake_parse_arguments(ARG "EXPECT_FAILURE;RESTART" "" "" ${ARGN})
   file(GLOB _outputs RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS
     ${CMAKE_CURRENT_SOURCE_DIR}/*.output)
   get_filename_component(_group ${CMAKE_CURRENT_SOURCE_DIR} NAME)
@@ -48,6 +52,9 @@ function(ember_pickup_tests label)
     else()
       set(_program $<TARGET_FILE:ember>)
       set(_kind scene)
+      if(ARG_RESTART)
+        set(_kind restart)
+      endif()
     endif()
 
     set(_work ${CMAKE_CURRENT_BINARY_DIR}/${_full})

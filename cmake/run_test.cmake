@@ -1,6 +1,6 @@
 cmake_minimum_required(VERSION 3.13)
 ## Runs one Ember test (see EmberTests.cmake) and compares its result.
-## Variables: PROGRAM KIND(scene|unit|ranks) SOURCE EXPECTED WORK RANKS MPIEXEC
+## Variables: PROGRAM KIND(scene|unit|ranks|restart) SOURCE EXPECTED WORK RANKS MPIEXEC
 ##            EXPECT_FAILURE NUMDIFF SOURCE_DIR BINARY_DIR TOLERANCE
 
 set(ENV{OMPI_ALLOW_RUN_AS_ROOT} 1)
@@ -45,6 +45,16 @@ if(KIND STREQUAL "ranks")
   return()
 endif()
 
+if(KIND STREQUAL "restart")
+  # The scene whole, then resumed from the checkpoint it left: they must agree
+  # to 1e-12; then damaged checkpoints must be refused (cmake/restart_check.py).
+  execute_process(COMMAND python3 ${SOURCE_DIR}/cmake/restart_check.py ${PROGRAM} ${SOURCE}.prm ${WORK} ${RANKS}
+      ${MPIEXEC} 1e-12
+    RESULT_VARIABLE _rc OUTPUT_VARIABLE _result ERROR_VARIABLE _err)
+  if(NOT _rc EQUAL 0)
+    message(FATAL_ERROR "restart check failed (${_rc}):\n${_result}\n${_err}")
+  endif()
+else()
 # Assemble the command line.
 set(_arguments "")
 if(EXISTS ${SOURCE}.args)
@@ -106,6 +116,8 @@ else()
       string(APPEND _result "  results ${_number}\n")
     endforeach()
   endif()
+endif()
+
 endif()
 
 # Paths differ between machines and builds.

@@ -6,13 +6,16 @@
 #include <ember/base/input_error.h>
 #include <ember/base/parameter_documentation.h>
 #include <ember/base/scene.h>
+#include <ember/io/checkpoint.h>
 #include <ember/physics/registry.h>
 #include <ember/simulation.h>
 #include <ember/simulation/parameters.h>
 #include <ember/studies/refinement_study.h>
 #include <ember/studies/transient_criticality_search.h>
 
+#include <filesystem>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -21,6 +24,8 @@ namespace
   struct CommandLine
   {
     std::string                                       scene_file;
+    /** --resume DIR: the checkpoint folder to go on from. */
+    std::string                                       resume;
     std::vector<std::pair<std::string, std::string>> overrides;
     ember::RunOptions                                 options;
     bool                                              help             = false;
@@ -35,11 +40,15 @@ namespace
         << ": mechanically induced reaction in energetic materials, on deal.II.\n\n"
            "Usage:\n"
            "  ember SCENE.prm [--set \"Section/Name=value\"]... [--output-dir DIR] [--deterministic]\n"
+           "  ember --resume CHECKPOINT [--set ...] [--output-dir DIR]\n"
            "  ember --print-parameters [prm|markdown]\n"
            "  ember --help | --version\n\n"
            "Options:\n"
            "  --set \"A/B/Name=value\"  override a parameter of the scene (repeatable)\n"
            "  --output-dir DIR         write results to DIR instead of Output/Directory\n"
+           "  --resume CHECKPOINT      go on from a checkpoint folder (<output>/checkpoint, written\n"
+           "                           by Output/Checkpoint interval) with the same number of\n"
+           "                           ranks; results go on in the folder that holds it\n"
            "  --deterministic          leave wall times, progress and timer tables out of the\n"
            "                           screen log (for regression tests)\n"
            "  --print-parameters FMT   print every parameter with default, pattern and description\n\n"
@@ -51,11 +60,26 @@ namespace
            "failed, 2: bad input.\n";
   }
 
+  /** Output/Checkpoint interval or wall interval, if the scene sets either (a study refuses them). */
+  std::string
+  checkpoint_parameter_set(const ember::Scene &scene)
+  {
+    for (const std::string path : {"Output/Checkpoint interval", "Output/Checkpoint wall interval"})
+      if (scene.get_double(path) > 0)
+        return path;
+    return "";
+  }
+
   /** A study of many runs (a criticality search, a refinement study), or the scene once. */
   template <int dim>
   int
   run_chosen(const ember::Scene &scene, const ember::RunOptions &options, MPI_Comm comm)
   {
+    const bool study = ember::wants_transient_criticality_search(scene) || ember::wants_refinement_study(scene);
+    if (study && !checkpoint_parameter_set(scene).empty())
+      scene.fail(checkpoint_parameter_set(scene),
+                 "a study of many runs (a refinement study, a criticality search) does not checkpoint; "
+                 "checkpoint single runs");
     if (ember::wants_transient_criticality_search(scene))
       return ember::search_transient_criticality<dim>(scene, options, comm);
     if (ember::wants_refinement_study(scene))
@@ -63,6 +87,20 @@ namespace
     else
       ember::run_scene<dim>(scene, options, comm);
     return 0;
+  }
+
+  /** The --set overrides of the run that wrote @p manifest ("Path=value" each). */
+  std::vector<std::pair<std::string, std::string>>
+  recorded_overrides(const ember::CheckpointManifest &manifest)
+  {
+    std::vector<std::pair<std::string, std::string>> overrides;
+    for (const auto &o : manifest.overrides)
+      {
+        const auto equal = o.find('=');
+        ember::require_input(equal != std::string::npos, "checkpoint manifest: cannot read override '" + o + "'");
+        overrides.emplace_back(o.substr(0, equal), o.substr(equal + 1));
+      }
+    return overrides;
   }
 
   CommandLine
@@ -102,6 +140,8 @@ namespace
           }
         else if (argument == "--output-dir")
           line.options.output_directory = next();
+        else if (argument == "--resume")
+          line.resume = next();
         else if (argument == "--deterministic")
           line.options.deterministic = true;
         else if (!argument.empty() && argument[0] == '-')
@@ -112,7 +152,11 @@ namespace
           throw ember::InputError("more than one scene file given ('" + line.scene_file + "', '" +
                                   argument + "')");
       }
-    if (!line.help && !line.version && line.print_parameters.empty() && line.scene_file.empty())
+    if (!line.resume.empty() && !line.scene_file.empty())
+      throw ember::InputError("--resume " + line.resume + " and scene file '" + line.scene_file +
+                              "': a resumed run takes its scene from the checkpoint (change values with --set)");
+    if (!line.help && !line.version && line.print_parameters.empty() && line.scene_file.empty() &&
+        line.resume.empty())
       throw ember::InputError("no scene file given (usage: ember SCENE.prm; see ember --help)");
     return line;
   }
@@ -155,11 +199,41 @@ main(int argc, char **argv)
           return 0;
         }
 
-      const ember::Scene scene(prm, line.scene_file, line.overrides);
+      ember::RunOptions options = line.options;
+      std::string       scene_file = line.scene_file, relative_paths_from;
+      auto              overrides  = line.overrides;
+      if (!line.resume.empty())
+        {
+          // Checked whole (manifest, ranks, sizes, checksums) before any output is touched.
+          const auto checkpoint = std::make_shared<const ember::CheckpointReader>(line.resume, comm);
+          options.resume        = checkpoint;
+          scene_file            = checkpoint->scene_file();
+          relative_paths_from   = checkpoint->manifest().scene_folder;
+          overrides             = recorded_overrides(checkpoint->manifest());
+          overrides.insert(overrides.end(), line.overrides.begin(), line.overrides.end());
+          if (options.output_directory.empty())
+            {
+              auto folder = std::filesystem::absolute(line.resume).lexically_normal();
+              if (folder.filename().empty()) // written with a trailing '/'
+                folder = folder.parent_path();
+              options.output_directory = folder.parent_path().string();
+            }
+        }
+      const ember::Scene scene(prm, scene_file, overrides, relative_paths_from);
       const long         dim = scene.get_integer("Dimension");
+      if (options.resume)
+        {
+          ember::require_input(!ember::wants_transient_criticality_search(scene) &&
+                                 !ember::wants_refinement_study(scene),
+                               "--resume " + line.resume + ": a study of many runs does not resume");
+          ember::require_input(options.resume->manifest().dimension == dim,
+                               "--resume " + line.resume + ": the checkpoint is of a " +
+                                 std::to_string(options.resume->manifest().dimension) + "d run, the scene says " +
+                                 "Dimension = " + std::to_string(dim));
+        }
       if (dim == 2)
-        return run_chosen<2>(scene, line.options, comm);
-      return run_chosen<3>(scene, line.options, comm);
+        return run_chosen<2>(scene, options, comm);
+      return run_chosen<3>(scene, options, comm);
     }
   catch (const ember::InputError &e)
     {

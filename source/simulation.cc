@@ -7,8 +7,10 @@
 #include <ember/discretization/discretization.h>
 #include <ember/fields/field_store.h>
 #include <ember/geometry/domain.h>
+#include <ember/io/checkpoint.h>
 #include <ember/io/field_output.h>
 #include <ember/io/probes.h>
+#include <ember/io/state_archive.h>
 #include <ember/io/time_series.h>
 #include <ember/materials/material_description.h>
 #include <ember/physics/registry.h>
@@ -171,6 +173,10 @@ namespace ember
     output = std::make_unique<FieldOutput<dim>>(scene, directory, comm);
     series = std::make_unique<TimeSeries>(
       scene, directory + "/time_series.csv", dealii::Utilities::MPI::this_mpi_process(comm) == 0 && settings.writes_output);
+    checkpoints = std::make_unique<CheckpointWriter>(scene, directory, dim, comm);
+    if (checkpoints->enabled() && !scheme->is_transient())
+      scene.fail(scene.is_set("Output/Checkpoint interval") ? "Output/Checkpoint interval" : "Output/Checkpoint wall interval",
+                 "a steady scene has no steps to checkpoint");
     time  = scene.get_double("Time/Start time");
     steps = 0;
     if (scheme->is_transient())
@@ -184,7 +190,7 @@ namespace ember
   Simulation<dim>::run_steady()
   {
     scheme->solve_steady();
-    write_output(0);
+    write_output(n_outputs++);
     record(0);
   }
 
@@ -197,10 +203,14 @@ namespace ember
     const unsigned int interval = scene.get_integer("Output/Interval");
     scheme->initialize(start_time);
     energy_balance->initialize();
-    write_output(0);
-    record(0);
-    Progress     progress(std::cout, settings.shows_progress, start_time, end);
-    unsigned int n_outputs = 1;
+    if (settings.resume != nullptr)
+      resume_from(*settings.resume);
+    else
+      {
+        write_output(n_outputs++);
+        record(0);
+      }
+    Progress progress(std::cout, settings.shows_progress, time, end);
     // Steps of the time step, the last one shortened to land on End time.
     while (time < end - 1e-12 * std::max(1.0, std::abs(end)))
       {
@@ -219,9 +229,73 @@ namespace ember
             stopped = true;
             break;
           }
+        if (settings.writes_checkpoints && checkpoints->due(steps))
+          write_checkpoint();
       }
     if (interval == 0 || steps % interval != 0)
       write_output(n_outputs++);
+  }
+
+  template <int dim>
+  StateArchive
+  Simulation<dim>::save_state()
+  {
+    StateArchive archive;
+    archive.put_values("clock", std::vector<double>{time, last_dt});
+    archive.put_count("clock/steps", steps);
+    archive.put_count("clock/outputs", n_outputs);
+    for (const auto &p : physics)
+      p->save_state(archive);
+    for (const auto &c : couplings)
+      c->save_state(archive);
+    energy_balance->save_state(archive);
+    output->save_state(archive);
+    series->save_state(archive);
+    return archive;
+  }
+
+  template <int dim>
+  void
+  Simulation<dim>::write_checkpoint()
+  {
+    dealii::TimerOutput::Scope scope(timer, "checkpoint");
+    checkpoints->write(save_state(), steps, time, settings.writes_output ? series->file_name() : "");
+  }
+
+  template <int dim>
+  void
+  Simulation<dim>::resume_from(const CheckpointReader &checkpoint)
+  {
+    const auto &manifest = checkpoint.manifest();
+    require_input(manifest.dimension == dim,
+                  "checkpoint '" + checkpoint.folder() + "' is of a " + std::to_string(manifest.dimension) +
+                    "d run; this scene is " + std::to_string(dim) + "d");
+    const StateArchive &archive = checkpoint.state();
+    std::vector<double> clock(2);
+    archive.get_values("clock", clock);
+    time      = clock[0];
+    last_dt   = clock[1];
+    steps     = archive.get_count("clock/steps");
+    n_outputs = archive.get_count("clock/outputs");
+    for (auto &p : physics)
+      p->load_state(archive);
+    for (auto &c : couplings)
+      c->load_state(archive);
+    energy_balance->load_state(archive);
+    output->load_state(archive);
+    series->load_state(archive);
+    if (settings.writes_output)
+      series->continue_from(checkpoint.time_series_file());
+    log << "Resumed from " << checkpoint.folder() << " at step " << steps << ", t = " << time << " s" << std::endl;
+  }
+
+  template <int dim>
+  JsonValue
+  Simulation<dim>::checkpoint_statistics() const
+  {
+    if (!checkpoints || !checkpoints->enabled() || !settings.writes_checkpoints)
+      return JsonValue();
+    return checkpoints->statistics();
   }
 
   template <int dim>
@@ -335,6 +409,8 @@ namespace ember
     report.print_header();
     RunSettings settings;
     settings.time_step      = scene.get_positive_double("Time/Time step");
+    settings.writes_checkpoints = true;
+    settings.resume             = options.resume.get();
     settings.shows_progress = dealii::Utilities::MPI::this_mpi_process(comm) == 0 && !options.deterministic &&
                               !options.quiet;
     Simulation<dim> simulation(scene, comm, report.log(), report.timer(), report.directory(), settings);
@@ -346,6 +422,8 @@ namespace ember
         report.summary()["data_flow"] = simulation.data_flow();
         simulation.run();
         simulation.write_results(results);
+        if (const JsonValue stats = simulation.checkpoint_statistics(); stats.has("written"))
+          report.summary()["checkpoints"] = stats;
       }
     catch (const std::exception &e)
       {

@@ -39,6 +39,9 @@ namespace ember
   template <int dim>
   class FieldOutput;
   class TimeSeries;
+  class CheckpointWriter;
+  class CheckpointReader;
+  class StateArchive;
 
   /** What one run of a scene differs in from the next (a cycle of a refinement study). */
   struct RunSettings
@@ -53,6 +56,10 @@ namespace ember
     bool shows_progress = true;
     /** Whether the log shows the couplings, fields and time scheme (a study shows them once). */
     bool shows_data_flow = true;
+    /** Whether the run writes the checkpoints the scene asks for (a study's runs do not). */
+    bool writes_checkpoints = false;
+    /** The checkpoint the run goes on from; null: from the start time. */
+    const CheckpointReader *resume = nullptr;
   };
 
   /**
@@ -85,6 +92,9 @@ namespace ember
      */
     void
     write_results(JsonValue &results) const;
+    /** Checkpoints written, their size and time (null when the run writes none), for summary.json. */
+    JsonValue
+    checkpoint_statistics() const;
     /** The couplings, the fields with their providers and readers, and the time scheme, for summary.json. */
     JsonValue
     data_flow() const;
@@ -125,11 +135,14 @@ namespace ember
     std::unique_ptr<EnergyBalance<dim>>          energy_balance;
     std::unique_ptr<FieldOutput<dim>>            output;
     std::unique_ptr<TimeSeries>                  series;
+    std::unique_ptr<CheckpointWriter>            checkpoints;
 
     double       time     = 0;
     /** The size of the last step taken, 0 before the first (time_series.csv). */
     double       last_dt  = 0;
     unsigned int steps    = 0;
+    /** Field outputs written (the next one's number). */
+    unsigned int n_outputs = 0;
     bool         stopped  = false;
 
     void
@@ -144,6 +157,15 @@ namespace ember
     run_steady();
     void
     run_clock();
+    /** Everything the run evolves, this rank's share, for a checkpoint. */
+    StateArchive
+    save_state();
+    /** The checkpoint of this step into <output>/checkpoint. */
+    void
+    write_checkpoint();
+    /** Go on from settings.resume's state (every physics initialized at the start time). */
+    void
+    resume_from(const CheckpointReader &checkpoint);
     /** Monitored values into time_series.csv at step @p step. */
     void
     record(unsigned int step) const;

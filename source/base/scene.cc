@@ -5,6 +5,7 @@
 #include <ember/base/scene.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -95,11 +96,16 @@ namespace ember
 
   Scene::Scene(dealii::ParameterHandler &                             prm,
                const std::string &                                    scene_file,
-               const std::vector<std::pair<std::string, std::string>> &overrides)
+               const std::vector<std::pair<std::string, std::string>> &overrides,
+               const std::string &                                    relative_paths_from)
     : prm(prm)
     , scene_file(scene_file)
     , command_line_overrides(overrides)
   {
+    if (!relative_paths_from.empty())
+      path_base = relative_paths_from + "/";
+    else if (const auto slash = scene_file.find_last_of('/'); slash != std::string::npos)
+      path_base = scene_file.substr(0, slash + 1);
     {
       std::ifstream probe(scene_file);
       require_input(static_cast<bool>(probe),
@@ -386,8 +392,13 @@ namespace ember
     const std::string value = get(path);
     if (value.empty() || value[0] == '/')
       return value;
-    const auto slash = scene_file.find_last_of('/');
-    return slash == std::string::npos ? value : scene_file.substr(0, slash + 1) + value;
+    return path_base + value;
+  }
+
+  std::string
+  Scene::relative_path_base() const
+  {
+    return std::filesystem::absolute(path_base.empty() ? "." : path_base).lexically_normal().string();
   }
 
   bool

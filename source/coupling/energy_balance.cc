@@ -2,6 +2,7 @@
 #include <ember/coupling/energy_balance.h>
 #include <ember/fields/field_store.h>
 #include <ember/fields/thermal_field.h>
+#include <ember/io/state_archive.h>
 
 #include <cmath>
 #include <sstream>
@@ -57,6 +58,20 @@ namespace ember
     if (scale > 0 && !(error <= 1e-6))
       throw RunError("energy balance: the temperature field gained " + std::to_string(gain) + " J, but " +
                      std::to_string(given) + " J entered it");
+  }
+
+  template <int dim>
+  void
+  EnergyBalance<dim>::save_state(StateArchive &archive) const
+  {
+    archive.put_value("energy balance/initial content", initial_content);
+  }
+
+  template <int dim>
+  void
+  EnergyBalance<dim>::load_state(const StateArchive &archive)
+  {
+    initial_content = archive.get_value("energy balance/initial content");
   }
 
   template class EnergyBalance<2>;

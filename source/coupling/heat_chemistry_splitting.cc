@@ -1,6 +1,7 @@
 #include <ember/coupling/heat_chemistry_splitting.h>
 #include <ember/fields/field_store.h>
 #include <ember/fields/thermal_field.h>
+#include <ember/io/state_archive.h>
 
 namespace ember
 {
@@ -49,6 +50,20 @@ namespace ember
   HeatChemistrySplitting<dim>::describe_step() const
   {
     return "Strang splitting: heat dt/2, chemistry dt (its reaction heat into the field), heat dt/2";
+  }
+
+  template <int dim>
+  void
+  HeatChemistrySplitting<dim>::save_state(StateArchive &archive)
+  {
+    archive.put_value(name() + "/released", released);
+  }
+
+  template <int dim>
+  void
+  HeatChemistrySplitting<dim>::load_state(const StateArchive &archive)
+  {
+    released = archive.get_value(name() + "/released");
   }
 
   template <int dim>

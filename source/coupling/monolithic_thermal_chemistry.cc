@@ -12,6 +12,7 @@
 #include <ember/fields/thermal_operator.h>
 #include <ember/geometry/domain.h>
 #include <ember/materials/material_description.h>
+#include <ember/io/state_archive.h>
 
 #include <petscvec.h>
 
@@ -723,6 +724,35 @@ namespace ember
     // One system for all ranks: steps, RHS evaluations and Newton iterations
     // are the same on every rank; linear iterations too (one solve).
     return counters;
+  }
+
+  template <int dim>
+  void
+  MonolithicThermalChemistry<dim>::save_state(StateArchive &archive)
+  {
+    archive.put_value(name() + "/released", released);
+    archive.put_count(name() + "/version seen", version_seen);
+    archive.put_values(name() + "/counters", counters.to_values());
+    // The resumed run creates its integrator afresh at this time; so does
+    // this run, so that both take the same steps from here on.
+    if (ode)
+      {
+        read_counters();
+        previous = counters;
+        ode.reset();
+      }
+  }
+
+  template <int dim>
+  void
+  MonolithicThermalChemistry<dim>::load_state(const StateArchive &archive)
+  {
+    released     = archive.get_value(name() + "/released");
+    version_seen = archive.get_count(name() + "/version seen");
+    counters     = PointReactors::Statistics::from_values(archive.get_any_values(name() + "/counters"));
+    // The integrator is created at the next step, its counts on top of these.
+    previous = counters;
+    ode.reset();
   }
 
   template <int dim>

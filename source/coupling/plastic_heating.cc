@@ -4,6 +4,7 @@
 #include <ember/discretization/discretization.h>
 #include <ember/fields/field_store.h>
 #include <ember/fields/thermal_field.h>
+#include <ember/io/state_archive.h>
 
 namespace ember
 {
@@ -63,6 +64,22 @@ namespace ember
   PlasticHeating<dim>::describe_step() const
   {
     return "mechanics' dissipated heat into heat's field (projection)";
+  }
+
+  template <int dim>
+  void
+  PlasticHeating<dim>::save_state(StateArchive &archive)
+  {
+    archive.put_value(name() + "/heat given", heat_given);
+    archive.put_value(name() + "/viscous heat", viscous_heat);
+  }
+
+  template <int dim>
+  void
+  PlasticHeating<dim>::load_state(const StateArchive &archive)
+  {
+    heat_given   = archive.get_value(name() + "/heat given");
+    viscous_heat = archive.get_value(name() + "/viscous heat");
   }
 
   template <int dim>

@@ -211,6 +211,17 @@ namespace ember
     return Ta * (peak - T_a) / (T_a * T_a);
   }
 
+  // A steady solve has no steps to resume between: nothing to keep.
+  template <int dim>
+  void
+  SteadyThermalChemistry<dim>::save_state(StateArchive &)
+  {}
+
+  template <int dim>
+  void
+  SteadyThermalChemistry<dim>::load_state(const StateArchive &)
+  {}
+
   template <int dim>
   void
   SteadyThermalChemistry<dim>::write_results(JsonValue &results) const

@@ -6,6 +6,8 @@
 #include <ember/discretization/local_field.h>
 #include <ember/fields/thermal_field.h>
 #include <ember/geometry/domain.h>
+#include <ember/io/state_archive.h>
+#include <ember/base/input_error.h>
 
 namespace ember
 {
@@ -48,6 +50,38 @@ namespace ember
     constraints->distribute(owned);
     ghosted = owned;
     ++changes;
+  }
+
+  template <int dim>
+  void
+  ThermalField<dim>::save_state(StateArchive &archive, const std::string &key) const
+  {
+    archive.put_owned(key + "/coefficients", owned);
+    archive.put_count(key + "/changes", changes);
+    std::vector<std::string> contributors;
+    std::vector<double>      joules;
+    for (const auto &[who, energy] : ledger)
+      {
+        contributors.push_back(who);
+        joules.push_back(energy);
+      }
+    archive.put_texts(key + "/ledger contributors", contributors);
+    archive.put_values(key + "/ledger joules", joules);
+  }
+
+  template <int dim>
+  void
+  ThermalField<dim>::load_state(const StateArchive &archive, const std::string &key)
+  {
+    archive.get_owned(key + "/coefficients", owned);
+    ghosted = owned;
+    changes = archive.get_count(key + "/changes");
+    const auto contributors = archive.get_texts(key + "/ledger contributors");
+    const auto joules       = archive.get_any_values(key + "/ledger joules");
+    require_input(contributors.size() == joules.size(), "checkpoint: " + key + "'s energy ledger is corrupted");
+    ledger.clear();
+    for (std::size_t i = 0; i < joules.size(); ++i)
+      ledger.emplace_back(contributors[i], joules[i]);
   }
 
   template <int dim>

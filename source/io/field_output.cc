@@ -1,3 +1,7 @@
+#include <boost/archive/binary_iarchive.hpp>
+#include <boost/archive/binary_oarchive.hpp>
+#include <boost/serialization/vector.hpp>
+
 #include <deal.II/base/data_out_base.h>
 #include <deal.II/numerics/data_out.h>
 
@@ -5,12 +9,15 @@
 #include <ember/base/scene.h>
 #include <ember/geometry/domain.h>
 #include <ember/discretization/basis.h>
+#include <ember/base/input_error.h>
 #include <ember/io/field_output.h>
+#include <ember/io/state_archive.h>
 #include <ember/io/particle_output.h>
 #include <ember/physics/physics.h>
 
 #include <algorithm>
 #include <fstream>
+#include <sstream>
 
 namespace ember
 {
@@ -138,6 +145,60 @@ namespace ember
         std::ofstream pvd(directory + "/particles.pvd");
         dealii::DataOutBase::write_pvd_record(pvd, particle_records);
       }
+  }
+
+  namespace
+  {
+    void
+    put_records(StateArchive &archive, const std::string &key, const std::vector<std::pair<double, std::string>> &r)
+    {
+      std::vector<double>      times;
+      std::vector<std::string> files;
+      for (const auto &[time, file] : r)
+        {
+          times.push_back(time);
+          files.push_back(file);
+        }
+      archive.put_values(key + " times", times);
+      archive.put_texts(key + " files", files);
+    }
+
+    std::vector<std::pair<double, std::string>>
+    get_records(const StateArchive &archive, const std::string &key)
+    {
+      const auto times = archive.get_any_values(key + " times");
+      const auto files = archive.get_texts(key + " files");
+      require_input(times.size() == files.size(), "checkpoint: the output records '" + key + "' are corrupted");
+      std::vector<std::pair<double, std::string>> r;
+      for (std::size_t i = 0; i < times.size(); ++i)
+        r.emplace_back(times[i], files[i]);
+      return r;
+    }
+  } // namespace
+
+  template <int dim>
+  void
+  FieldOutput<dim>::save_state(StateArchive &archive) const
+  {
+    put_records(archive, "output/fields", pvd_records);
+    put_records(archive, "output/particles", particle_records);
+    std::ostringstream              xdmf_bytes;
+    boost::archive::binary_oarchive out(xdmf_bytes);
+    out << xdmf_entries;
+    archive.put_texts("output/xdmf entries", {xdmf_bytes.str()});
+  }
+
+  template <int dim>
+  void
+  FieldOutput<dim>::load_state(const StateArchive &archive)
+  {
+    pvd_records      = get_records(archive, "output/fields");
+    particle_records = get_records(archive, "output/particles");
+    const auto                      xdmf_bytes = archive.get_texts("output/xdmf entries");
+    require_input(xdmf_bytes.size() == 1, "checkpoint: the XDMF records are corrupted");
+    std::istringstream              in_bytes(xdmf_bytes[0]);
+    boost::archive::binary_iarchive in(in_bytes);
+    in >> xdmf_entries;
   }
 
   template class FieldOutput<2>;

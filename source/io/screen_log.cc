@@ -46,8 +46,8 @@ namespace ember
     std::streambuf *file;
   };
 
-  ScreenLog::ScreenLog(const std::string &filename)
-    : file(filename)
+  ScreenLog::ScreenLog(const std::string &filename, const bool append)
+    : file(filename, append ? std::ios::app : std::ios::out)
     , previous_out(std::cout.rdbuf())
     , previous_err(std::cerr.rdbuf())
   {

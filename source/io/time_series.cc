@@ -1,5 +1,8 @@
 #include <ember/base/scene.h>
+#include <ember/io/state_archive.h>
 #include <ember/io/time_series.h>
+
+#include <filesystem>
 
 #include <iomanip>
 
@@ -55,5 +58,34 @@ namespace ember
       else
         file << ',' << values[i].value;
     file << std::endl;
+  }
+
+  void
+  TimeSeries::continue_from(const std::string &earlier)
+  {
+    if (!writer || earlier.empty())
+      return;
+    std::error_code not_there;
+    if (!std::filesystem::equivalent(earlier, filename, not_there))
+      std::filesystem::copy_file(earlier, filename, std::filesystem::copy_options::overwrite_existing);
+    file.open(filename, std::ios::app);
+  }
+
+  void
+  TimeSeries::save_state(StateArchive &archive) const
+  {
+    archive.put_values("time series/previous counts", previous_counts);
+  }
+
+  void
+  TimeSeries::load_state(const StateArchive &archive)
+  {
+    previous_counts = archive.get_any_values("time series/previous counts");
+  }
+
+  const std::string &
+  TimeSeries::file_name() const
+  {
+    return filename;
   }
 } // namespace ember

@@ -120,6 +120,39 @@ namespace ember
     return s.str();
   }
 
+  std::vector<double>
+  PointReactors::Statistics::to_values() const
+  {
+    return {double(steps),
+            double(rhs_evaluations),
+            double(newton_iterations),
+            double(linear_iterations),
+            double(error_test_failures),
+            double(convergence_failures)};
+  }
+
+  PointReactors::Statistics
+  PointReactors::Statistics::from_values(const std::vector<double> &values)
+  {
+    Statistics s;
+    if (values.size() != 6)
+      throw InputError("checkpoint: the integrator counters are corrupted (" + std::to_string(values.size()) +
+                       " values, not 6)");
+    s.steps                = values[0];
+    s.rhs_evaluations      = values[1];
+    s.newton_iterations    = values[2];
+    s.linear_iterations    = values[3];
+    s.error_test_failures  = values[4];
+    s.convergence_failures = values[5];
+    return s;
+  }
+
+  void
+  PointReactors::continue_counting_from(const Statistics &statistics)
+  {
+    counters = statistics;
+  }
+
   PointReactors::Statistics
   PointReactors::Statistics::sum(const MPI_Comm comm) const
   {

@@ -9,6 +9,7 @@
 #include <ember/coupling/registry.h>
 #include <ember/discretization/basis.h>
 #include <ember/geometry/domain.h>
+#include <ember/io/checkpoint.h>
 #include <ember/io/field_output.h>
 #include <ember/io/time_series.h>
 #include <ember/materials/material_description.h>
@@ -93,6 +94,7 @@ namespace ember
     declare_discretization_parameters(prm);
     FieldOutput<2>::declare_parameters(prm);
     TimeSeries::declare_parameters(prm);
+    CheckpointWriter::declare_parameters(prm);
     PhysicsRegistry::instance().declare_parameters(prm);
     CouplingRegistry::instance().declare_parameters(prm);
     MaterialDescription::declare_parameters(prm);

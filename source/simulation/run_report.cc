@@ -1,5 +1,6 @@
 #include <ember/base/build_info.h>
 #include <ember/base/scene.h>
+#include <ember/io/checkpoint.h>
 #include <ember/io/screen_log.h>
 #include <ember/simulation.h>
 #include <ember/simulation/parameter_record.h>
@@ -54,7 +55,7 @@ namespace ember
       {
         std::filesystem::create_directories(folder);
         std::filesystem::remove(folder + "/summary.json");
-        screen_log = std::make_unique<ScreenLog>(folder + "/log.txt");
+        screen_log = std::make_unique<ScreenLog>(folder + "/log.txt", options.resume != nullptr);
       }
     MPI_Barrier(comm);
     record = summary_header(scene, dim, comm, folder);
@@ -77,6 +78,14 @@ namespace ember
     for (const auto &[path, value] : scene.overrides())
       overrides.push_back(path + "=" + value);
     run_record["overrides"] = overrides;
+    if (options.resume)
+      {
+        JsonValue resumed              = JsonValue::object();
+        resumed["checkpoint"]          = options.resume->folder();
+        resumed["step"]                = options.resume->manifest().step;
+        resumed["time"]                = options.resume->manifest().time;
+        run_record["resumed_from"]     = resumed;
+      }
     record["run_record"]    = run_record;
     if (!root)
       return;

@@ -28,14 +28,22 @@ namespace ember
      * Parse @p scene_file into @p prm (already declared), then apply the
      * overrides ("Sub/Sub/Name", "value"). Throws InputError naming the file,
      * line and parameter when the file is missing, a parameter is unknown or a
-     * value does not match its pattern.
+     * value does not match its pattern. Relative paths in the scene start at
+     * @p relative_paths_from, or at the scene file's folder if that is empty
+     * (a resumed run reads the copy of its scene in the checkpoint, and its
+     * mesh file where the first run found it).
      */
     Scene(dealii::ParameterHandler &                             prm,
           const std::string &                                    scene_file,
-          const std::vector<std::pair<std::string, std::string>> &overrides);
+          const std::vector<std::pair<std::string, std::string>> &overrides,
+          const std::string &                                    relative_paths_from = "");
 
     const std::string &
     file() const;
+
+    /** The folder, as an absolute path, where relative paths in the scene start. */
+    std::string
+    relative_path_base() const;
 
     /** The scene file's name without folder and extension. */
     std::string
@@ -105,6 +113,8 @@ namespace ember
   private:
     dealii::ParameterHandler &                       prm;
     std::string                                      scene_file;
+    /** Where relative paths start, with a trailing '/' ("" : the working folder). */
+    std::string                                      path_base;
     std::vector<std::pair<std::string, std::string>> command_line_overrides;
     std::map<std::string, std::string> origin_of_path;
     std::map<unsigned long, std::string> path_at_line;

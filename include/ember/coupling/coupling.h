@@ -52,6 +52,20 @@ namespace ember
     initialize(double /*start_time*/)
     {}
 
+    /**
+     * Keep in @p archive, under keys "<name>/...", what the coupling carries
+     * from step to step (its share of the energy account, integrator
+     * counters). Called at the end of a step. Not const: an adaptive
+     * integrator that keeps a history restarts here, as the resumed run's
+     * must, so both runs take the same steps.
+     */
+    virtual void
+    save_state(StateArchive &archive) = 0;
+
+    /** Read back what save_state() kept; after initialize() at the start time. */
+    virtual void
+    load_state(const StateArchive &archive) = 0;
+
     /** The physics whose steps this coupling advances (empty: none). */
     virtual std::vector<std::string>
     takes_over() const

@@ -5,6 +5,7 @@
 
 namespace ember
 {
+  class StateArchive;
   template <int dim>
   class ThermalField;
 
@@ -26,6 +27,12 @@ namespace ember
     /** Record the field's content at the start (every physics initialized). */
     void
     initialize();
+
+    /** Keep the field's content at the start in @p archive; read it back. */
+    void
+    save_state(StateArchive &archive) const;
+    void
+    load_state(const StateArchive &archive);
 
     /** Gain, ledger and relative difference into @p results and the log; fails when it does not close. */
     void

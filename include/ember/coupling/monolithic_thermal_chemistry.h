@@ -68,6 +68,10 @@ namespace ember
     advance(double t, double dt) override;
     void
     write_results(JsonValue &results) const override;
+    void
+    save_state(StateArchive &archive) override;
+    void
+    load_state(const StateArchive &archive) override;
 
   private:
     using VectorType = dealii::PETScWrappers::MPI::BlockVector;

@@ -45,6 +45,10 @@ namespace ember
     describe_step() const override;
     void
     write_results(JsonValue &results) const override;
+    void
+    save_state(StateArchive &archive) override;
+    void
+    load_state(const StateArchive &archive) override;
 
   private:
     const SimulationContext<dim> &context;

@@ -42,6 +42,10 @@ namespace ember
     describe_step() const override;
     void
     write_results(JsonValue &results) const override;
+    void
+    save_state(StateArchive &archive) override;
+    void
+    load_state(const StateArchive &archive) override;
 
     /** rho q(T) of the zero-order model and its derivative, scaled for the search. */
     void

@@ -16,6 +16,7 @@
 namespace ember
 {
   class Scene;
+  class StateArchive;
   class LinearSolver;
   template <int dim>
   class Discretization;
@@ -126,6 +127,13 @@ namespace ember
     /** rho c (J/(m^3 K)). */
     double
     volumetric_heat_capacity() const;
+
+    /** Keep the coefficients, the ledger and the change count in @p archive under @p key. */
+    void
+    save_state(StateArchive &archive, const std::string &key) const;
+    /** Read back what save_state() kept (the attached constraints are those of the checkpointed run). */
+    void
+    load_state(const StateArchive &archive, const std::string &key);
 
     /** Counts the changes of the field: an integrator that keeps its own copy restarts when it moved. */
     unsigned long

@@ -12,6 +12,7 @@
 namespace ember
 {
   class Scene;
+  class StateArchive;
   template <int dim>
   class Domain;
   template <int dim>
@@ -42,6 +43,12 @@ namespace ember
           const std::vector<std::unique_ptr<Physics<dim>>> &physics,
           double                                            time,
           unsigned int                                      index);
+
+    /** Keep the series written so far (the .pvd and .xdmf records) in @p archive; read them back. */
+    void
+    save_state(StateArchive &archive) const;
+    void
+    load_state(const StateArchive &archive);
 
   private:
     std::string                               directory;

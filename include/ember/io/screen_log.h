@@ -15,7 +15,8 @@ namespace ember
   class ScreenLog
   {
   public:
-    explicit ScreenLog(const std::string &filename);
+    /** Tee into @p filename, after what it holds if @p append (a resumed run's log goes on). */
+    explicit ScreenLog(const std::string &filename, bool append = false);
     ~ScreenLog();
     ScreenLog(const ScreenLog &) = delete;
     ScreenLog &

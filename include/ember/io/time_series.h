@@ -12,6 +12,7 @@
 namespace ember
 {
   class Scene;
+  class StateArchive;
 
   /**
    * time_series.csv, the statistics file: one row per recorded step with the
@@ -36,6 +37,21 @@ namespace ember
     /** The row of step @p step, at @p time after a step of @p dt (0 for the initial row). */
     void
     add(unsigned int step, double time, double dt, const std::vector<MonitoredValue> &values);
+
+    /**
+     * Go on from @p earlier, the copy of the file a checkpoint kept ("":
+     * none): its rows stay, the resumed run's rows follow them.
+     */
+    void
+    continue_from(const std::string &earlier);
+    /** The counters at the last row, kept in a checkpoint and read back. */
+    void
+    save_state(StateArchive &archive) const;
+    void
+    load_state(const StateArchive &archive);
+    /** The file (complete up to the last row written). */
+    const std::string &
+    file_name() const;
 
   private:
     unsigned int  interval;

@@ -128,6 +128,11 @@ namespace ember
       /** Sum over the ranks of @p comm. */
       Statistics
       sum(MPI_Comm comm) const;
+      /** The counters in order (steps first), and back (a checkpoint keeps them). */
+      std::vector<double>
+      to_values() const;
+      static Statistics
+      from_values(const std::vector<double> &values);
     };
 
     /**
@@ -153,6 +158,9 @@ namespace ember
 
     const Statistics &
     statistics() const;
+    /** Go on counting from @p statistics (a resumed run). */
+    void
+    continue_counting_from(const Statistics &statistics);
 
   private:
     const ReactionModel &model;

@@ -18,6 +18,7 @@
 namespace ember
 {
   class Scene;
+  class StateArchive;
   class MaterialDescription;
   class FieldStore;
   template <int dim>
@@ -142,6 +143,18 @@ namespace ember
     virtual void
     initialize(double /*start_time*/)
     {}
+
+    /**
+     * Keep in @p archive, under keys "<name>/...", everything the physics
+     * evolves (fields, point state, counters, extremes so far): a run
+     * resumed from it continues bit for bit. Called at the end of a step.
+     */
+    virtual void
+    save_state(StateArchive &archive) const = 0;
+
+    /** Read back what save_state() kept; after initialize() at the start time. */
+    virtual void
+    load_state(const StateArchive &archive) = 0;
 
     /** Solve the steady problem. */
     virtual void

@@ -2,10 +2,13 @@
 
 #include <ember/base/json_writer.h>
 
+#include <memory>
 #include <string>
 
 namespace ember
 {
+  class CheckpointReader;
+
   /** What the command line adds to a scene. */
   struct RunOptions
   {
@@ -16,6 +19,8 @@ namespace ember
      * out of the screen log (summary.json keeps them), for regression tests.
      */
     bool deterministic = false;
+    /** --resume DIR: the checkpoint the run goes on from (checked, its state read); null: a fresh run. */
+    std::shared_ptr<const CheckpointReader> resume;
     /** No screen log at all (the trial runs of a study, which logs them itself). */
     bool quiet = false;
   };

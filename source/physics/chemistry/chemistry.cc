@@ -9,6 +9,7 @@
 #include <ember/materials/material_description.h>
 #include <ember/physics/chemistry/chemistry.h>
 #include <ember/physics/registry.h>
+#include <ember/io/state_archive.h>
 
 #include <algorithm>
 #include <cmath>
@@ -290,6 +291,36 @@ namespace ember
       }
     dealii::Point<dim> where;
     previous_peak = peak(where);
+  }
+
+  template <int dim>
+  void
+  Chemistry<dim>::save_state(StateArchive &archive) const
+  {
+    archive.put_values(name() + "/points", state.vector());
+    archive.put_values(name() + "/reaction heat", reaction_heat.data);
+    archive.put_values(name() + "/ignition",
+                       std::vector<double>{ignition.time, ignition.crossing_found, previous_peak});
+    archive.put_values(name() + "/ignition location", ignition.location);
+    archive.put_count(name() + "/integrated", integrated);
+    archive.put_values(name() + "/counters", reactors->statistics().to_values());
+  }
+
+  template <int dim>
+  void
+  Chemistry<dim>::load_state(const StateArchive &archive)
+  {
+    archive.get_values(name() + "/points", state.vector());
+    archive.get_values(name() + "/reaction heat", reaction_heat.data);
+    std::vector<double> marks(3);
+    archive.get_values(name() + "/ignition", marks);
+    ignition.time           = marks[0];
+    ignition.crossing_found = marks[1];
+    previous_peak           = marks[2];
+    ignition.location       = archive.get_any_values(name() + "/ignition location");
+    integrated              = archive.get_count(name() + "/integrated") != 0;
+    reactors->continue_counting_from(
+      PointReactors::Statistics::from_values(archive.get_any_values(name() + "/counters")));
   }
 
   template <int dim>

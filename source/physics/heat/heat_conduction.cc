@@ -16,6 +16,7 @@
 #include <ember/materials/material_description.h>
 #include <ember/physics/heat/heat_conduction.h>
 #include <ember/physics/registry.h>
+#include <ember/io/state_archive.h>
 
 #include <algorithm>
 #include <cmath>
@@ -233,6 +234,26 @@ namespace ember
     initial_temperature->set_time(start_time);
     context.discretization.basis().interpolate(*initial_temperature, solution);
     temperature->set_initial(solution);
+  }
+
+  template <int dim>
+  void
+  HeatConduction<dim>::save_state(StateArchive &archive) const
+  {
+    temperature->save_state(archive, name() + "/temperature");
+    archive.put_count(name() + "/linear iterations", linear_iterations);
+    archive.put_count(name() + "/solves", n_solves);
+    archive.put_count(name() + "/last iterations", last_iterations);
+  }
+
+  template <int dim>
+  void
+  HeatConduction<dim>::load_state(const StateArchive &archive)
+  {
+    temperature->load_state(archive, name() + "/temperature");
+    linear_iterations = archive.get_count(name() + "/linear iterations");
+    n_solves          = archive.get_count(name() + "/solves");
+    last_iterations   = archive.get_count(name() + "/last iterations");
   }
 
   template <int dim>

@@ -83,6 +83,10 @@ namespace ember
     add_integrator_steps(std::vector<MonitoredValue> &values) const;
     void
     write_results(JsonValue &results) const override;
+    void
+    save_state(StateArchive &archive) const override;
+    void
+    load_state(const StateArchive &archive) override;
 
   private:
     SimulationContext<dim>         context;

@@ -87,6 +87,10 @@ namespace ember
     compute_errors(const dealii::Function<dim> &exact, double time) const override;
     void
     write_results(JsonValue &results) const override;
+    void
+    save_state(StateArchive &archive) const override;
+    void
+    load_state(const StateArchive &archive) override;
 
     void
     assemble_semidiscrete(double                                    time,
