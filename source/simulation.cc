@@ -24,6 +24,30 @@
 
 namespace ember
 {
+  namespace
+  {
+    /**
+     * The checksum of this rank's cells (their vertices, in order): the mesh
+     * rebuilt from the scene on resuming must be the one the checkpoint was
+     * written on, not only of its size (a mesh file edited since).
+     */
+    template <int dim>
+    unsigned long
+    mesh_fingerprint(const dealii::Triangulation<dim> &triangulation)
+    {
+      std::string vertices;
+      for (const auto &cell : triangulation.active_cell_iterators())
+        if (cell->is_locally_owned())
+          for (const unsigned int v : cell->vertex_indices())
+            for (unsigned int d = 0; d < dim; ++d)
+              {
+                const double x = cell->vertex(v)[d];
+                vertices.append(reinterpret_cast<const char *>(&x), sizeof(x));
+              }
+      return checksum(vertices);
+    }
+  } // namespace
+
   template <int dim>
   Simulation<dim>::Simulation(const Scene &               scene,
                               MPI_Comm                    comm,
@@ -241,6 +265,7 @@ namespace ember
   Simulation<dim>::save_state()
   {
     StateArchive archive;
+    archive.put_count("mesh", mesh_fingerprint(mesh->triangulation()));
     archive.put_values("clock", std::vector<double>{time, last_dt});
     archive.put_count("clock/steps", steps);
     archive.put_count("clock/outputs", n_outputs);
@@ -266,11 +291,14 @@ namespace ember
   void
   Simulation<dim>::resume_from(const CheckpointReader &checkpoint)
   {
-    const auto &manifest = checkpoint.manifest();
-    require_input(manifest.dimension == dim,
-                  "checkpoint '" + checkpoint.folder() + "' is of a " + std::to_string(manifest.dimension) +
-                    "d run; this scene is " + std::to_string(dim) + "d");
+    // main() checked the checkpoint's dimension and ranks against this run's.
     const StateArchive &archive = checkpoint.state();
+    const bool          same_mesh =
+      archive.get_count("mesh") == mesh_fingerprint(mesh->triangulation());
+    require_input(dealii::Utilities::MPI::min(same_mesh ? 1 : 0, comm) == 1,
+                  "checkpoint '" + checkpoint.folder() +
+                    "' was written on another mesh than the one the scene builds now (a mesh file or "
+                    "geometry parameter changed since?)");
     std::vector<double> clock(2);
     archive.get_values("clock", clock);
     time      = clock[0];

@@ -244,6 +244,8 @@ namespace ember
     archive.put_count(name() + "/linear iterations", linear_iterations);
     archive.put_count(name() + "/solves", n_solves);
     archive.put_count(name() + "/last iterations", last_iterations);
+    // The step size the matrix was built for decides how the next step assembles.
+    archive.put_value(name() + "/matrix time step", matrix_time_step);
   }
 
   template <int dim>
@@ -254,6 +256,8 @@ namespace ember
     linear_iterations = archive.get_count(name() + "/linear iterations");
     n_solves          = archive.get_count(name() + "/solves");
     last_iterations   = archive.get_count(name() + "/last iterations");
+    matrix_time_step  = archive.get_value(name() + "/matrix time step");
+    matrix_assembled  = false;
   }
 
   template <int dim>
@@ -334,7 +338,7 @@ namespace ember
     update_constraints(time);
     // The steady operator: K with boundary terms, and the loads with the
     // lifting of fixed temperatures (constrained rows: K_cc T = K_cc g).
-    assemble({time, time, true, 1.0, 0.0}, true, stiffness, load);
+    assemble({time, time, true, 1.0, 0.0}, Assembly::matrix_and_rhs, stiffness, load);
     assemble_mass(rho_c, mass);
   }
 
@@ -374,7 +378,8 @@ namespace ember
   HeatConduction<dim>::solve_step(const double old_time, const double new_time, const double time_step)
   {
     update_constraints(new_time);
-    const bool        rebuild_matrix = (time_step != matrix_time_step);
+    const bool        new_size       = (time_step != matrix_time_step);
+    const bool        rebuild_matrix = new_size || !matrix_assembled;
     const bool        steady         = (time_step == 0);
     const StepWeights w{old_time,
                         new_time,
@@ -383,7 +388,10 @@ namespace ember
                         steady ? 0.0 : rho_c / time_step};
     {
       dealii::TimerOutput::Scope scope(context.timer, "heat: assembly");
-      assemble(w, rebuild_matrix, system_matrix, system_rhs);
+      assemble(w,
+               new_size ? Assembly::matrix_and_rhs : (matrix_assembled ? Assembly::rhs_only : Assembly::matrix_aside),
+               system_matrix,
+               system_rhs);
     }
     {
       dealii::TimerOutput::Scope scope(context.timer, "heat: solve");
@@ -407,6 +415,7 @@ namespace ember
       temperature->set(solution);
     }
     matrix_time_step = time_step;
+    matrix_assembled = true;
     if (!steady && has_source)
       temperature->book("heat source", time_step * source_power);
     if (!steady && !flux_ids.empty())
@@ -416,15 +425,19 @@ namespace ember
   template <int dim>
   void
   HeatConduction<dim>::assemble(const StepWeights &                       w,
-                                const bool                                rebuild_matrix,
+                                const Assembly                            what,
                                 dealii::PETScWrappers::MPI::SparseMatrix &matrix,
                                 dealii::PETScWrappers::MPI::Vector &      rhs)
   {
-    if (rebuild_matrix)
+    const bool with_matrix = what != Assembly::rhs_only;
+    if (with_matrix)
       matrix = 0;
     rhs          = 0;
     source_power = 0;
     flux_power   = 0;
+    dealii::PETScWrappers::MPI::Vector aside;
+    if (what == Assembly::matrix_aside)
+      aside.reinit(rhs);
     ShapeData<dim> scratch;
     CellSystem     local;
     for (const auto &cell : context.domain.triangulation().active_cell_iterators())
@@ -435,13 +448,19 @@ namespace ember
           local.rhs.reinit(data.n_dofs());
           add_volume_terms(cell, data, w, local);
           add_boundary_terms(cell, data, w, local);
-          if (rebuild_matrix)
+          if (what == Assembly::matrix_and_rhs)
             field_constraints.distribute_local_to_global(local.matrix, local.rhs, data.dof_indices, matrix, rhs);
           else
-            field_constraints.distribute_local_to_global(local.rhs, data.dof_indices, rhs, local.matrix);
+            {
+              if (what == Assembly::matrix_aside)
+                field_constraints.distribute_local_to_global(local.matrix, local.rhs, data.dof_indices, matrix, aside);
+              field_constraints.distribute_local_to_global(local.rhs, data.dof_indices, rhs, local.matrix);
+            }
         }
-    if (rebuild_matrix)
+    if (with_matrix)
       matrix.compress(dealii::VectorOperation::add);
+    if (what == Assembly::matrix_aside)
+      aside.compress(dealii::VectorOperation::add);
     rhs.compress(dealii::VectorOperation::add);
     source_power = dealii::Utilities::MPI::sum(source_power, context.domain.communicator());
     flux_power   = dealii::Utilities::MPI::sum(flux_power, context.domain.communicator());

@@ -109,6 +109,23 @@ namespace ember
   private:
     using cell_iterator = typename Basis<dim>::cell_iterator;
 
+    /**
+     * What an assembly builds. deal.II adds a cell's right-hand side in
+     * another order with its matrix than without, so a step assembles the
+     * right-hand side the same way whenever its size is the previous one's:
+     * then a resumed run, which must build its matrix again, builds it aside
+     * and its steps add the numbers the run it continues added.
+     */
+    enum class Assembly
+    {
+      /** Matrix and right-hand side together (a new step size). */
+      matrix_and_rhs,
+      /** The right-hand side alone (the matrix is kept). */
+      rhs_only,
+      /** The matrix, and the right-hand side as rhs_only adds it (the first step after resuming). */
+      matrix_aside
+    };
+
     /** The weights of one assembly: a theta step from old to new time, or the steady problem. */
     struct StepWeights
     {
@@ -168,6 +185,8 @@ namespace ember
     dealii::PETScWrappers::MPI::Vector       solution; ///< owned work vector of the solves
     std::unique_ptr<LinearSolver>            linear_solver;
     double                                   matrix_time_step  = -1;
+    /** Whether system_matrix holds the matrix of matrix_time_step (false after resuming). */
+    bool                                     matrix_assembled  = false;
     unsigned long                            linear_iterations = 0;
     unsigned long                            n_solves          = 0;
     unsigned int                             last_iterations   = 0;
@@ -190,7 +209,7 @@ namespace ember
     update_constraints(double time);
 
     void
-    assemble(const StepWeights &w, bool rebuild_matrix, dealii::PETScWrappers::MPI::SparseMatrix &matrix,
+    assemble(const StepWeights &w, Assembly what, dealii::PETScWrappers::MPI::SparseMatrix &matrix,
              dealii::PETScWrappers::MPI::Vector &rhs);
     /** Mass, conduction and volumetric sources of one cell. */
     void
