@@ -160,6 +160,50 @@ namespace
       throw ember::InputError("no scene file given (usage: ember SCENE.prm; see ember --help)");
     return line;
   }
+  /** Where the scene comes from: the file and --set overrides, or a checkpoint's copy and its overrides. */
+  struct SceneSource
+  {
+    std::string                                       file;
+    std::vector<std::pair<std::string, std::string>> overrides;
+    std::string                                       relative_paths_from;
+  };
+
+  /**
+   * The scene of @p line; with --resume, the checkpoint's (checked whole:
+   * manifest, ranks, sizes, checksums, before any output is touched), which
+   * goes into @p options with the folder that holds it as the default output.
+   */
+  SceneSource
+  scene_source(const CommandLine &line, ember::RunOptions &options, MPI_Comm comm)
+  {
+    if (line.resume.empty())
+      return {line.scene_file, line.overrides, ""};
+    const auto checkpoint = std::make_shared<const ember::CheckpointReader>(line.resume, comm);
+    options.resume        = checkpoint;
+    SceneSource source{checkpoint->scene_file(), recorded_overrides(checkpoint->manifest()),
+                       checkpoint->manifest().scene_folder};
+    source.overrides.insert(source.overrides.end(), line.overrides.begin(), line.overrides.end());
+    if (options.output_directory.empty())
+      {
+        auto folder = std::filesystem::absolute(line.resume).lexically_normal();
+        if (folder.filename().empty()) // written with a trailing '/'
+          folder = folder.parent_path();
+        options.output_directory = folder.parent_path().string();
+      }
+    return source;
+  }
+
+  /** A resumed scene is a single run of the checkpoint's dimension. */
+  void
+  check_resumable(const ember::Scene &scene, const ember::CheckpointReader &checkpoint, const long dim)
+  {
+    ember::require_input(!ember::wants_transient_criticality_search(scene) && !ember::wants_refinement_study(scene),
+                         "--resume " + checkpoint.folder() + ": a study of many runs does not resume");
+    ember::require_input(checkpoint.manifest().dimension == dim,
+                         "--resume " + checkpoint.folder() + ": the checkpoint is of a " +
+                           std::to_string(checkpoint.manifest().dimension) + "d run, the scene says Dimension = " +
+                           std::to_string(dim));
+  }
 } // namespace
 
 int
@@ -199,38 +243,12 @@ main(int argc, char **argv)
           return 0;
         }
 
-      ember::RunOptions options = line.options;
-      std::string       scene_file = line.scene_file, relative_paths_from;
-      auto              overrides  = line.overrides;
-      if (!line.resume.empty())
-        {
-          // Checked whole (manifest, ranks, sizes, checksums) before any output is touched.
-          const auto checkpoint = std::make_shared<const ember::CheckpointReader>(line.resume, comm);
-          options.resume        = checkpoint;
-          scene_file            = checkpoint->scene_file();
-          relative_paths_from   = checkpoint->manifest().scene_folder;
-          overrides             = recorded_overrides(checkpoint->manifest());
-          overrides.insert(overrides.end(), line.overrides.begin(), line.overrides.end());
-          if (options.output_directory.empty())
-            {
-              auto folder = std::filesystem::absolute(line.resume).lexically_normal();
-              if (folder.filename().empty()) // written with a trailing '/'
-                folder = folder.parent_path();
-              options.output_directory = folder.parent_path().string();
-            }
-        }
-      const ember::Scene scene(prm, scene_file, overrides, relative_paths_from);
+      ember::RunOptions  options = line.options;
+      const SceneSource  source  = scene_source(line, options, comm);
+      const ember::Scene scene(prm, source.file, source.overrides, source.relative_paths_from);
       const long         dim = scene.get_integer("Dimension");
       if (options.resume)
-        {
-          ember::require_input(!ember::wants_transient_criticality_search(scene) &&
-                                 !ember::wants_refinement_study(scene),
-                               "--resume " + line.resume + ": a study of many runs does not resume");
-          ember::require_input(options.resume->manifest().dimension == dim,
-                               "--resume " + line.resume + ": the checkpoint is of a " +
-                                 std::to_string(options.resume->manifest().dimension) + "d run, the scene says " +
-                                 "Dimension = " + std::to_string(dim));
-        }
+        check_resumable(scene, *options.resume, dim);
       if (dim == 2)
         return run_chosen<2>(scene, options, comm);
       return run_chosen<3>(scene, options, comm);
