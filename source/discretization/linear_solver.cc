@@ -49,6 +49,34 @@ namespace ember
     , mpi_communicator(mpi_communicator)
   {}
 
+  void
+  LinearSolver::solve_direct(const dealii::PETScWrappers::MPI::SparseMatrix &matrix,
+                             dealii::PETScWrappers::MPI::Vector &            x,
+                             const dealii::PETScWrappers::MPI::Vector &      b,
+                             const bool                                      matrix_changed,
+                             const bool                                      symmetric)
+  {
+    // deal.II's MUMPS solver sets PETSc's operator at its first solve and
+    // keeps the factorization in it: a new solver object for a new or
+    // changed matrix, the kept one otherwise.
+    if (!direct || matrix_changed || direct_matrix != &matrix)
+      {
+        direct_control = std::make_unique<dealii::SolverControl>(maximum_iterations, 0);
+        direct = std::make_unique<dealii::PETScWrappers::SparseDirectMUMPS>(*direct_control, mpi_communicator);
+        direct->set_symmetric_mode(symmetric);
+        direct_matrix = &matrix;
+        ++factorizations;
+      }
+    direct_control->set_tolerance(relative_tolerance * b.l2_norm());
+    direct->solve(matrix, x, b);
+  }
+
+  unsigned long
+  LinearSolver::n_factorizations() const
+  {
+    return factorizations;
+  }
+
   const std::string &
   LinearSolver::type() const
   {
@@ -70,10 +98,7 @@ namespace ember
       }
     if (solver_type == "mumps")
       {
-        dealii::SolverControl                    control(maximum_iterations, relative_tolerance * b_norm);
-        dealii::PETScWrappers::SparseDirectMUMPS direct(control, mpi_communicator);
-        direct.set_symmetric_mode(symmetric);
-        direct.solve(matrix, x, b);
+        solve_direct(matrix, x, b, matrix_changed, symmetric);
         return 1;
       }
     // Iterate on the correction d to the initial guess (the current state),

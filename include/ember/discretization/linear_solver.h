@@ -2,6 +2,7 @@
 
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/lac/petsc_precondition.h>
+#include <deal.II/lac/petsc_solver.h>
 #include <deal.II/lac/petsc_sparse_matrix.h>
 #include <deal.II/lac/petsc_vector.h>
 
@@ -33,7 +34,9 @@ namespace ember
      * an iterative solver iterates on the correction to it until the
      * residual is Relative tolerance times the initial residual. Call with
      * @p matrix_changed true whenever A differs from
-     * the previous call, so the preconditioner or factorization is rebuilt.
+     * the previous call, so the preconditioner or factorization is rebuilt;
+     * while it does not, both are reused (MUMPS solves with the factors it
+     * kept, at the cost of two triangular solves).
      * Returns the number of iterations (1 for MUMPS). A solve that does not
      * reach the tolerance throws RunError naming the physics and the remedy.
      * A nonsymmetric matrix (@p symmetric false) takes GMRES instead of CG.
@@ -44,6 +47,10 @@ namespace ember
           const dealii::PETScWrappers::MPI::Vector &      b,
           bool                                            matrix_changed,
           bool                                            symmetric = true);
+
+    /** How many times MUMPS factorized a matrix (0 for cg-amg). */
+    unsigned long
+    n_factorizations() const;
 
     /** "cg-amg" or "mumps". */
     const std::string &
@@ -58,5 +65,18 @@ namespace ember
     MPI_Comm     mpi_communicator;
 
     std::unique_ptr<dealii::PETScWrappers::PreconditionBoomerAMG> amg;
+    /** MUMPS, which keeps the factors of direct_matrix between solves, and its control. */
+    std::unique_ptr<dealii::SolverControl>                   direct_control;
+    std::unique_ptr<dealii::PETScWrappers::SparseDirectMUMPS> direct;
+    const dealii::PETScWrappers::MPI::SparseMatrix *          direct_matrix = nullptr;
+    unsigned long                                             factorizations = 0;
+
+    /** Solve with MUMPS, factorizing @p matrix only when it is new or changed. */
+    void
+    solve_direct(const dealii::PETScWrappers::MPI::SparseMatrix &matrix,
+                 dealii::PETScWrappers::MPI::Vector &            x,
+                 const dealii::PETScWrappers::MPI::Vector &      b,
+                 bool                                            matrix_changed,
+                 bool                                            symmetric);
   };
 } // namespace ember

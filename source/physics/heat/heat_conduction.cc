@@ -747,6 +747,9 @@ namespace ember
     results["heat_linear_solves"]     = n_solves;
     results["heat_linear_iterations"] = linear_iterations;
     results["heat_last_iterations"]   = last_iterations;
+    // MUMPS factorizes once a matrix: a transient run once a step size, not once a step.
+    if (linear_solver->type() == "mumps")
+      results["heat_factorizations"] = linear_solver->n_factorizations();
   }
 
   template class HeatConduction<2>;
