@@ -27,8 +27,9 @@ parser = argparse.ArgumentParser()
 parser.add_argument("--build", default=os.path.join(root, "build"))
 parser.add_argument("--work", default="/tmp/ember_peer_rkpm")
 parser.add_argument("--peer", default=peer_source, help="the rkpm-rk4 source tree")
-parser.add_argument("--ember-settings", nargs="*", default=["Mechanics/Mean dilatation=false"],
-                    help="--set assignments for the Ember runs (default: no F-bar, see results.md)")
+parser.add_argument("--ember-settings", nargs="*",
+                    default=["Mechanics/Mean dilatation=false", "Mechanics/Penalty factor=100"],
+                    help="--set assignments for the Ember runs (default: no F-bar, a stiffer penalty; see README.md)")
 args = parser.parse_args()
 os.makedirs(args.work, exist_ok=True)
 SCENE = os.path.join(here, "tensile.prm")
