@@ -108,7 +108,7 @@ def refusal(program, mpiexec, ranks, work, name, damage, extra=(), keeps_folder=
     if result.returncode != 2 or not messages or (keeps_folder and not untouched):
         raise SystemExit(name + ": not refused as it should be (status %d, folder %s): %s"
                          % (result.returncode, "untouched" if untouched else "CHANGED", result.stderr))
-    state = "folder untouched" if untouched else "refused once the mesh was built"
+    state = "folder untouched" if untouched else "refused once the run was built"
     return "%s: exit status %d, %s; %s" % (name, result.returncode, state, messages[0].replace(work, "<work>"))
 
 
@@ -197,6 +197,8 @@ def main():
     print(refusal(program, mpiexec, ranks, work, "no_manifest", remove_manifest))
     print(refusal(program, mpiexec, ranks, work, "other_mesh", lambda checkpoint: None,
                   ["--set", "Geometry/Global refinement=0"], keeps_folder=False))
+    print(refusal(program, mpiexec, ranks, work, "other_basis", lambda checkpoint: None,
+                  ["--set", "Discretization/Quadrature points=5"], keeps_folder=False))
 
 
 if __name__ == "__main__":

@@ -31,6 +31,15 @@ namespace ember
      * rebuilt from the scene on resuming must be the one the checkpoint was
      * written on, not only of its size (a mesh file edited since).
      */
+    std::string
+    join(const std::vector<std::string> &items)
+    {
+      std::string joined;
+      for (const auto &item : items)
+        joined += (joined.empty() ? "" : "; ") + item;
+      return joined;
+    }
+
     template <int dim>
     unsigned long
     mesh_fingerprint(const dealii::Triangulation<dim> &triangulation)
@@ -261,11 +270,25 @@ namespace ember
   }
 
   template <int dim>
+  std::vector<std::string>
+  Simulation<dim>::what_runs() const
+  {
+    std::vector<std::string> names;
+    for (const auto &p : physics)
+      names.push_back(p->name());
+    for (const auto &c : couplings)
+      names.push_back(c->name());
+    names.push_back(discretization->is_built() ? discretization->basis().description() : "no basis");
+    return names;
+  }
+
+  template <int dim>
   StateArchive
   Simulation<dim>::save_state()
   {
     StateArchive archive;
     archive.put_count("mesh", mesh_fingerprint(mesh->triangulation()));
+    archive.put_texts("run", what_runs());
     archive.put_values("clock", std::vector<double>{time, last_dt});
     archive.put_count("clock/steps", steps);
     archive.put_count("clock/outputs", n_outputs);
@@ -299,19 +322,32 @@ namespace ember
                   "checkpoint '" + checkpoint.folder() +
                     "' was written on another mesh than the one the scene builds now (a mesh file or "
                     "geometry parameter changed since?)");
-    std::vector<double> clock(2);
-    archive.get_values("clock", clock);
-    time      = clock[0];
-    last_dt   = clock[1];
-    steps     = archive.get_count("clock/steps");
-    n_outputs = archive.get_count("clock/outputs");
-    for (auto &p : physics)
-      p->load_state(archive);
-    for (auto &c : couplings)
-      c->load_state(archive);
-    energy_balance->load_state(archive);
-    output->load_state(archive);
-    series->load_state(archive);
+    const auto written_by = archive.get_texts("run");
+    require_input(written_by == what_runs(),
+                  "checkpoint '" + checkpoint.folder() + "' was written by a run of " + join(written_by) +
+                    "; this one is " + join(what_runs()) + " (a physics, coupling or the discretization changed)");
+    std::string unfit; // why this rank cannot take the state (a vector of another size), if it cannot
+    try
+      {
+        std::vector<double> clock(2);
+        archive.get_values("clock", clock);
+        time      = clock[0];
+        last_dt   = clock[1];
+        steps     = archive.get_count("clock/steps");
+        n_outputs = archive.get_count("clock/outputs");
+        for (auto &p : physics)
+          p->load_state(archive);
+        for (auto &c : couplings)
+          c->load_state(archive);
+        energy_balance->load_state(archive);
+        output->load_state(archive);
+        series->load_state(archive);
+      }
+    catch (const InputError &e)
+      {
+        unfit = e.what();
+      }
+    refuse_together(unfit, comm);
     if (settings.writes_output)
       series->continue_from(checkpoint.time_series_file());
     log << "Resumed from " << checkpoint.folder() << " at step " << steps << ", t = " << time << " s" << std::endl;

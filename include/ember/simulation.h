@@ -157,6 +157,9 @@ namespace ember
     run_steady();
     void
     run_clock();
+    /** The physics, couplings and basis of the run: a checkpoint must be of the same. */
+    std::vector<std::string>
+    what_runs() const;
     /** Everything the run evolves, this rank's share, for a checkpoint. */
     StateArchive
     save_state();

@@ -73,15 +73,16 @@ namespace ember
   void
   ThermalField<dim>::load_state(const StateArchive &archive, const std::string &key)
   {
-    archive.get_owned(key + "/coefficients", owned);
-    ghosted = owned;
-    changes = archive.get_count(key + "/changes");
+    // Everything that can be refused first, the collective vector updates last.
+    changes                 = archive.get_count(key + "/changes");
     const auto contributors = archive.get_texts(key + "/ledger contributors");
     const auto joules       = archive.get_any_values(key + "/ledger joules");
     require_input(contributors.size() == joules.size(), "checkpoint: " + key + "'s energy ledger is corrupted");
     ledger.clear();
     for (std::size_t i = 0; i < joules.size(); ++i)
       ledger.emplace_back(contributors[i], joules[i]);
+    archive.get_owned(key + "/coefficients", owned);
+    ghosted = owned;
   }
 
   template <int dim>

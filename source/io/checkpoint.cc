@@ -158,6 +158,12 @@ namespace ember
     }
   } // namespace
 
+  void
+  refuse_together(const std::string &message, MPI_Comm comm)
+  {
+    fail_together<InputError>(message, comm);
+  }
+
   std::string
   CheckpointManifest::rank_file(const unsigned int rank)
   {

@@ -17,6 +17,14 @@ namespace ember
   class StateArchive;
 
   /**
+   * Throw InputError with the message of the lowest rank that has one ("":
+   * none), on every rank: a checkpoint that one rank finds unfit is refused
+   * by all, and none is left waiting in a collective call.
+   */
+  void
+  refuse_together(const std::string &message, MPI_Comm comm);
+
+  /**
    * What a checkpoint folder's manifest.txt says: the run it continues (Ember
    * version, dimension, ranks, the scene's folder and --set overrides), where
    * it stands (step, time), and the size and checksum of every file in it.

@@ -252,12 +252,12 @@ namespace ember
   void
   HeatConduction<dim>::load_state(const StateArchive &archive)
   {
-    temperature->load_state(archive, name() + "/temperature");
     linear_iterations = archive.get_count(name() + "/linear iterations");
     n_solves          = archive.get_count(name() + "/solves");
     last_iterations   = archive.get_count(name() + "/last iterations");
     matrix_time_step  = archive.get_value(name() + "/matrix time step");
     matrix_assembled  = false;
+    temperature->load_state(archive, name() + "/temperature"); // collective: last
   }
 
   template <int dim>
