@@ -234,6 +234,9 @@ namespace ember
     const double start_time = time;
     const double end        = scene.get_double("Time/End time");
     const unsigned int interval = scene.get_integer("Output/Interval");
+    // A resumed run initializes too and then overwrites the evolved state:
+    // what initialize() derives and a checkpoint does not keep (caches,
+    // ghost values) is set up the one way.
     scheme->initialize(start_time);
     energy_balance->initialize();
     if (settings.resume != nullptr)

@@ -224,7 +224,7 @@ namespace ember
   {
     const auto         start   = std::chrono::steady_clock::now();
     const unsigned int rank    = dealii::Utilities::MPI::this_mpi_process(comm);
-    const std::string  current = folder + "/checkpoint", fresh = current + ".new", old = current + ".old";
+    const std::string  fresh   = folder + "/checkpoint.new";
     if (rank == 0)
       {
         fs::remove_all(fresh);
@@ -236,45 +236,55 @@ namespace ember
     const auto  record  = write_bytes(state.bytes(), fresh + "/" + CheckpointManifest::rank_file(rank), error);
     const auto  records = dealii::Utilities::MPI::gather(comm, std::make_pair(record.size, record.checksum), 0);
     fail_together<RunError>(error, comm);
-    if (rank == 0 && error.empty())
-      try
+    if (rank == 0)
+      error = complete_on_root(records, step, time, time_series);
+    fail_together<RunError>(error, comm);
+    last_written = std::chrono::steady_clock::now();
+    seconds += std::chrono::duration<double>(last_written - start).count();
+    ++n_written;
+  }
+
+  std::string
+  CheckpointWriter::complete_on_root(const std::vector<std::pair<unsigned long, unsigned long>> &rank_records,
+                                     const unsigned long                                        step,
+                                     const double                                               time,
+                                     const std::string &                                        time_series)
+  {
+    const std::string current = folder + "/checkpoint", fresh = current + ".new", old = current + ".old";
+    std::string       error;
+    try
       {
         CheckpointManifest m;
         m.ember_version = EMBER_VERSION;
         m.dimension     = dim;
-        m.ranks         = records.size();
+        m.ranks         = rank_records.size();
         m.step          = step;
         m.time          = time;
         m.scene_folder  = scene.relative_path_base();
         for (const auto &[path, value] : scene.overrides())
           m.overrides.push_back(path + "=" + value);
-        for (unsigned int r = 0; r < records.size(); ++r)
-          m.files[CheckpointManifest::rank_file(r)] = {records[r].first, records[r].second};
+        for (unsigned int r = 0; r < rank_records.size(); ++r)
+          m.files[CheckpointManifest::rank_file(r)] = {rank_records[r].first, rank_records[r].second};
         m.files["scene.prm"] = write_bytes(read_whole(scene.file()), fresh + "/scene.prm", error);
         if (!time_series.empty() && fs::exists(time_series))
           m.files["time_series.csv"] = write_bytes(read_whole(time_series), fresh + "/time_series.csv", error);
-        if (error.empty())
-          {
-            // The manifest comes last: a folder without one is not a checkpoint.
-            write_manifest(m, fresh + "/manifest.txt");
-            if (fs::exists(current))
-              fs::rename(current, old);
-            fs::rename(fresh, current);
-            fs::remove_all(old);
-            last_bytes = 0;
-            for (const auto &[name, f] : m.files)
-              last_bytes += f.size;
-          }
+        if (!error.empty())
+          return error;
+        // The manifest comes last: a folder without one is not a checkpoint.
+        write_manifest(m, fresh + "/manifest.txt");
+        if (fs::exists(current))
+          fs::rename(current, old);
+        fs::rename(fresh, current);
+        fs::remove_all(old);
+        last_bytes = 0;
+        for (const auto &[name, f] : m.files)
+          last_bytes += f.size;
       }
-      catch (const std::exception &e)
-        {
-          // Reported on every rank below, so none is left waiting.
-          error = std::string("could not write the checkpoint: ") + e.what();
-        }
-    fail_together<RunError>(error, comm);
-    last_written = std::chrono::steady_clock::now();
-    seconds += std::chrono::duration<double>(last_written - start).count();
-    ++n_written;
+    catch (const std::exception &e)
+      {
+        error = std::string("could not write the checkpoint: ") + e.what();
+      }
+    return error;
   }
 
   JsonValue

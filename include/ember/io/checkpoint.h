@@ -9,6 +9,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace ember
@@ -97,6 +98,16 @@ namespace ember
     unsigned long                         n_written  = 0;
     unsigned long                         last_bytes = 0;
     double                                seconds    = 0;
+    /**
+     * Rank 0's part, once every rank's state is written to checkpoint.new:
+     * the scene, the time series and the manifest (last), then the swap.
+     * Returns what went wrong ("": nothing), which every rank then reports.
+     */
+    std::string
+    complete_on_root(const std::vector<std::pair<unsigned long, unsigned long>> &rank_records,
+                     unsigned long                                              step,
+                     double                                                     time,
+                     const std::string &                                        time_series);
   };
 
   /**

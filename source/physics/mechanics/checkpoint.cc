@@ -4,28 +4,57 @@
 #include <ember/physics/mechanics/mechanics.h>
 
 #include <algorithm>
+#include <array>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace ember
 {
-  namespace
+  template <int dim>
+  template <class Self>
+  auto
+  Mechanics<dim>::checkpointed_vectors(Self &self)
   {
-    /** The running numbers of a run, in the order save and load agree on. */
-    constexpr unsigned int n_running_numbers = 13;
-  } // namespace
+    // Self is Mechanics or const Mechanics: the pointers follow its constness.
+    std::vector<std::pair<std::string, decltype(&self.u[0])>> vectors;
+    for (unsigned int c = 0; c < dim; ++c)
+      {
+        const std::string component = std::to_string(c);
+        vectors.emplace_back("u" + component, &self.u[c]);
+        vectors.emplace_back("v" + component, &self.v[c]);
+        vectors.emplace_back("f" + component, &self.f[c]);
+        vectors.emplace_back("boundary force" + component, &self.f_boundary[c]);
+      }
+    return vectors;
+  }
+
+  template <int dim>
+  template <class Self>
+  auto
+  Mechanics<dim>::running_numbers(Self &self)
+  {
+    return std::array<decltype(&self.time_now), 12>{{&self.time_now,
+                                                     &self.stable_step,
+                                                     &self.smallest_step,
+                                                     &self.initial_stable_step,
+                                                     &self.max_plastic_strain,
+                                                     &self.max_energy_error,
+                                                     &self.max_contact_penetration,
+                                                     &self.last_output_time,
+                                                     &self.energy.kinetic,
+                                                     &self.energy.stored,
+                                                     &self.energy.dissipated,
+                                                     &self.energy.external_work}};
+  }
 
   template <int dim>
   void
   Mechanics<dim>::save_state(StateArchive &archive) const
   {
     const std::string key = name() + "/";
-    for (unsigned int c = 0; c < dim; ++c)
-      {
-        const std::string component = std::to_string(c);
-        archive.put_values(key + "u" + component, u[c]);
-        archive.put_values(key + "v" + component, v[c]);
-        archive.put_values(key + "f" + component, f[c]);
-        archive.put_values(key + "boundary force" + component, f_boundary[c]);
-      }
+    for (const auto &[entry, values] : checkpointed_vectors(*this))
+      archive.put_values(key + entry, *values);
     archive.put_values(key + "material state", material_state.data);
     archive.put_values(key + "dissipated heat", dissipated_heat.data);
     archive.put_records(key + "points", std::vector<MechanicsPoint>(points.begin(), points.end()));
@@ -37,21 +66,11 @@ namespace ember
           carried.push_back(g[c]);
     archive.put_values(key + "face displacement", carried);
 
-    const std::vector<double> running{time_now,
-                                      stable_step,
-                                      smallest_step,
-                                      initial_stable_step,
-                                      double(n_substeps),
-                                      max_plastic_strain,
-                                      max_energy_error,
-                                      max_contact_penetration,
-                                      last_output_time,
-                                      energy.kinetic,
-                                      energy.stored,
-                                      energy.dissipated,
-                                      energy.external_work};
-    static_assert(n_running_numbers == 13, "save and load keep the same running numbers");
+    std::vector<double> running;
+    for (const double *number : running_numbers(*this))
+      running.push_back(*number);
     archive.put_values(key + "running", running);
+    archive.put_count(key + "substeps", n_substeps);
     archive.put_value(key + "initial energy", energy.initial_total);
   }
 
@@ -60,14 +79,8 @@ namespace ember
   Mechanics<dim>::load_state(const StateArchive &archive)
   {
     const std::string key = name() + "/";
-    for (unsigned int c = 0; c < dim; ++c)
-      {
-        const std::string component = std::to_string(c);
-        archive.get_values(key + "u" + component, u[c]);
-        archive.get_values(key + "v" + component, v[c]);
-        archive.get_values(key + "f" + component, f[c]);
-        archive.get_values(key + "boundary force" + component, f_boundary[c]);
-      }
+    for (const auto &[entry, values] : checkpointed_vectors(*this))
+      archive.get_values(key + entry, *values);
     archive.get_values(key + "material state", material_state.data);
     archive.get_values(key + "dissipated heat", dissipated_heat.data);
     std::vector<MechanicsPoint> records(points.size());
@@ -85,22 +98,13 @@ namespace ember
         for (unsigned int c = 0; c < dim; ++c)
           g[c] = *next++;
 
-    std::vector<double> running(n_running_numbers);
+    const auto          numbers = running_numbers(*this);
+    std::vector<double> running(numbers.size());
     archive.get_values(key + "running", running);
-    time_now                = running[0];
-    stable_step             = running[1];
-    smallest_step           = running[2];
-    initial_stable_step     = running[3];
-    n_substeps              = static_cast<unsigned long>(running[4]);
-    max_plastic_strain      = running[5];
-    max_energy_error        = running[6];
-    max_contact_penetration = running[7];
-    last_output_time        = running[8];
-    energy.kinetic          = running[9];
-    energy.stored           = running[10];
-    energy.dissipated       = running[11];
-    energy.external_work    = running[12];
-    energy.initial_total    = archive.get_value(key + "initial energy");
+    for (std::size_t i = 0; i < numbers.size(); ++i)
+      *numbers[i] = running[i];
+    n_substeps           = archive.get_count(key + "substeps");
+    energy.initial_total = archive.get_value(key + "initial energy");
     // The ghosted displacement the next force evaluation reads.
     communicate_displacement();
   }

@@ -380,5 +380,16 @@ namespace ember
      */
     void
     deformed_extent(double &length, double &impact_radius) const;
+
+    /**
+     * What a checkpoint keeps of @p self (a Mechanics, const or not), one
+     * list for save and load: the vectors by key, and the running numbers.
+     */
+    template <class Self>
+    static auto
+    checkpointed_vectors(Self &self);
+    template <class Self>
+    static auto
+    running_numbers(Self &self);
   };
 } // namespace ember
