@@ -28,8 +28,8 @@ parser.add_argument("--build", default=os.path.join(root, "build"))
 parser.add_argument("--work", default="/tmp/ember_peer_rkpm")
 parser.add_argument("--peer", default=peer_source, help="the rkpm-rk4 source tree")
 parser.add_argument("--ember-settings", nargs="*",
-                    default=["Mechanics/Mean dilatation=false", "Mechanics/Penalty factor=100"],
-                    help="--set assignments for the Ember runs (default: no F-bar, a stiffer penalty; see README.md)")
+                    default=[],
+                    help="--set assignments for the Ember runs (default: none, the scene's and Ember's defaults)")
 args = parser.parse_args()
 os.makedirs(args.work, exist_ok=True)
 SCENE = os.path.join(here, "tensile.prm")
@@ -67,10 +67,10 @@ def read_vtk_points(path):
     return [tuple(float(v) for v in lines[start + 1 + k].split()[:2]) for k in range(n)]
 
 
-def run_ember(method):
-    out = os.path.join(args.work, "ember_" + method)
+def run_ember(method, extra=()):
+    out = os.path.join(args.work, "ember_" + method + "".join("_" + str(len(e)) for e in extra))
     command = [os.path.join(args.build, "ember"), SCENE, "--output-dir", out, "--set", f"Discretization/Method={method}"]
-    for setting in args.ember_settings:
+    for setting in list(args.ember_settings) + list(extra):
         command += ["--set", setting]
     start = time.time()
     subprocess.run(command, check=True, stdout=subprocess.DEVNULL)
@@ -99,15 +99,14 @@ def table(peer, ember):
     rows = ["| code | steps | particle-steps/s (one core) | wall to t = 0.01 (s) | Ember CRK's advantage |",
             "|---|---|---|---|---|"]
     peer_rate = peer["particles"] * peer["steps"] / peer["wall"]
-    crk = ember["crk"]
-    crk_rate = crk["particles"] * crk["steps"] / crk["stepping"]
     rows.append("| rkpm-rk4 (RK4, 4 force evaluations a step) | %d | %.3g | %.2f | |" % (peer["steps"], peer_rate, peer["wall"]))
     for method, e in ember.items():
         rate = e["particles"] * e["steps"] / e["stepping"]
-        advantage = "%.1fx a particle-step, %.1fx in time to solution" % (crk_rate / peer_rate, peer["wall"] / crk["wall"]) \
-            if method == "crk" else ""
+        advantage = "%.1fx a particle-step, %.1fx in time to solution" % (rate / peer_rate, peer["wall"] / e["wall"]) \
+            if method.startswith("crk") else ""
         rows.append("| Ember %s (central differences, CFL sub-steps) | %d | %.3g | %.2f (setup %.2f) | %s |"
-                    % (method.upper(), e["steps"], rate, e["wall"], e["setup"], advantage))
+                    % (method.replace("crk", "CRK").replace("fe", "FE"), e["steps"], rate, e["wall"], e["setup"],
+                       advantage))
     return rows
 
 
@@ -124,12 +123,17 @@ def displacement_table(peer, ember):
 
 def main():
     peer = run_peer(build_peer())
-    ember = {"crk": run_ember("crk"), "fe": run_ember("fe")}
+    # The peer has no F-bar (mean dilatation), Ember has it by default: both.
+    ember = {"crk": run_ember("crk"), "crk, no F-bar": run_ember("crk", ["Mechanics/Mean dilatation=false"]),
+             "fe": run_ember("fe"), "fe, no F-bar": run_ember("fe", ["Mechanics/Mean dilatation=false"])}
     text = ["# Ember CRK against rkpm-rk4 on its tensile case", "",
             "Measured by `run.py` in one run on this machine (%s); Ember settings: %s." %
             (time.strftime("%Y-%m-%d"), ", ".join(args.ember_settings) or "the scene's"), "",
             "## Cost", ""] + table(peer, ember) + [
-            "", "Goals (issue 12): at least 10x a particle-step and at least 20x in time to solution.", "",
+            "", "CRK's CFL sub-steps are %.2fx FE's (FE holds the edges strongly, CRK by Nitsche's method)."
+            % (ember["crk"]["steps"] / ember["fe"]["steps"]), "",
+            "Goals (issue 12): at least 10x a particle-step and at least 20x in time to solution;"
+            " CRK's sub-steps at most 1.3x FE's.", "",
             "## Displacements at t = 0.01 (m)", "",
             "The peer's are its particles' x - X in %s (printed to 6 decimals); Ember's are the"
             " displacement field at the same points (CRK coefficients do not interpolate)." % peer["last_file"], ""] + \

@@ -34,7 +34,7 @@ namespace ember
   auto
   Mechanics<dim>::running_numbers(Self &self)
   {
-    return std::array<decltype(&self.time_now), 12>{{&self.time_now,
+    return std::array<decltype(&self.time_now), 14>{{&self.time_now,
                                                      &self.stable_step,
                                                      &self.smallest_step,
                                                      &self.initial_stable_step,
@@ -45,7 +45,9 @@ namespace ember
                                                      &self.energy.kinetic,
                                                      &self.energy.stored,
                                                      &self.energy.dissipated,
-                                                     &self.energy.external_work}};
+                                                     &self.energy.external_work,
+                                                     &self.step_calibration,
+                                                     &self.last_spacing_bound}};
   }
 
   template <int dim>
@@ -71,6 +73,8 @@ namespace ember
       running.push_back(*number);
     archive.put_values(key + "running", running);
     archive.put_count(key + "substeps", n_substeps);
+    archive.put_count(key + "eigenvalue estimates", n_eigenvalue_estimates);
+    archive.put_count(key + "substeps since estimate", substeps_since_estimate);
     archive.put_value(key + "initial energy", energy.initial_total);
   }
 
@@ -103,7 +107,9 @@ namespace ember
     archive.get_values(key + "running", running);
     for (std::size_t i = 0; i < numbers.size(); ++i)
       *numbers[i] = running[i];
-    n_substeps           = archive.get_count(key + "substeps");
+    n_substeps              = archive.get_count(key + "substeps");
+    n_eigenvalue_estimates  = archive.get_count(key + "eigenvalue estimates");
+    substeps_since_estimate = archive.get_count(key + "substeps since estimate");
     energy.initial_total = archive.get_value(key + "initial energy");
     // The ghosted displacement the next force evaluation reads.
     communicate_displacement();

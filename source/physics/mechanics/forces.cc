@@ -62,7 +62,7 @@ namespace ember
           scatter(cell, s.f, relevant_force);
           if (!forced_faces[cell->active_cell_index()].empty())
             {
-              add_boundary_forces(cell, data, s, totals);
+              add_boundary_forces(cell, data, s, totals, false);
               scatter(cell, s.f_boundary, relevant_boundary_force);
             }
         }
@@ -280,15 +280,106 @@ namespace ember
   }
 
   template <int dim>
+  double
+  Mechanics<dim>::penalty_measure(const ShapeData<dim> &face_data, const unsigned int q, const double h) const
+  {
+    // On the axis 2 pi R vanishes; a penalty there would hold nothing, so the
+    // penalty (only: the tractions keep the true measure, or the patch test
+    // fails) is weighted by a quarter cell instead.
+    const bool axisymmetric = geometry == MechanicsGeometry::axisymmetric;
+    return axisymmetric && face_data.points[q][0] < 0.25 * h ? face_data.mesh_JxW[q] * 2 * M_PI * 0.25 * h :
+                                                              face_data.JxW[q];
+  }
+
+  template <int dim>
+  double
+  Mechanics<dim>::nitsche_stiffness(const cell_iterator &cell, const double h, const double volume) const
+  {
+    // Nitsche's boundary operator a(u, u) - 2 int (P_mean N) . u + kappa
+    // int |u|^2 is positive definite on a cell if kappa > M |G| / V, M the
+    // P-wave modulus, |G| the cell's penalized boundary, V its volume: the
+    // cell's energy is at least V eps_mean : C : eps_mean (Jensen), and
+    // Cauchy-Schwarz and Young bound the consistency term by that energy plus
+    // M |G| / V int |u|^2. The Nitsche factor is kappa over that bound.
+    double measure = 0;
+    for (const ForcedFace &forced : forced_faces[cell->active_cell_index()])
+      if (forced.penalized)
+        {
+          const ShapeData<dim> &face_data = face_shape(cell, forced.face);
+          for (unsigned int q = 0; q < face_data.n_points(); ++q)
+            measure += penalty_measure(face_data, q, h);
+        }
+    return nitsche_factor * reference_modulus * measure / volume;
+  }
+
+  template <int dim>
+  typename Mechanics<dim>::MeanTestShapes
+  Mechanics<dim>::mean_test_shapes(const cell_iterator &  cell,
+                                   const ShapeData<dim> &data,
+                                   const CellState &     s,
+                                   const double          volume) const
+  {
+    MeanTestShapes mean;
+    const auto &   faces = forced_faces[cell->active_cell_index()];
+    if (std::none_of(faces.begin(), faces.end(), [](const ForcedFace &f) { return f.penalized; }))
+      return mean;
+    const PointSupports<dim> &supports     = point_supports[cell->active_cell_index()];
+    const bool                axisymmetric = geometry == MechanicsGeometry::axisymmetric;
+    mean.gradient.assign(s.u.size(), dealii::Tensor<1, dim>());
+    mean.hoop.assign(axisymmetric ? s.u.size() : 0, 0.0);
+    for (unsigned int q = 0; q < s.W.size(); ++q)
+      {
+        const auto   at     = supports.at_point(q);
+        const double weight = s.W[q] / volume;
+        for (unsigned int k = 0; k < at.size; ++k)
+          mean.gradient[at.local[k]] += weight * at.test_gradient[k];
+        if (axisymmetric)
+          for (unsigned int k = 0; k < at.size; ++k)
+            mean.hoop[at.local[k]] += weight * at.value[k] / data.points[q][0];
+      }
+    return mean;
+  }
+
+  template <int dim>
+  void
+  Mechanics<dim>::add_adjoint_consistency(const dealii::Tensor<1, dim> &       error,
+                                          const dealii::Tensor<1, dim> &       N,
+                                          const double                         ds,
+                                          const MeanTestShapes &               mean,
+                                          std::vector<dealii::Tensor<1, dim>> &force) const
+  {
+    // The consistency traction P_mean N is linear in the cell's unknowns
+    // through P_mean = C : mean Grad u near rest; adding its transpose applied
+    // to the boundary's displacement error makes the boundary operator
+    // symmetric (Nitsche's method), positive definite once the penalty
+    // exceeds the bound of nitsche_stiffness, and central differences stay
+    // stable. Without it the one-sided term drove a growing oscillation even
+    // at a penalty of 10 M / h (tests/mechanics/nitsche_tensile).
+    dealii::Tensor<2, 3> S; // S_ij = error_c N_b C_cbij
+    for (unsigned int c = 0; c < dim; ++c)
+      for (unsigned int b = 0; b < dim; ++b)
+        if (error[c] != 0 && N[b] != 0)
+          S += (error[c] * N[b]) * reference_tangent[c][b];
+    for (unsigned int a = 0; a < mean.gradient.size(); ++a)
+      {
+        for (unsigned int i = 0; i < dim; ++i)
+          for (unsigned int j = 0; j < dim; ++j)
+            force[a][i] += ds * S[i][j] * mean.gradient[a][j];
+        if (!mean.hoop.empty())
+          force[a][0] += ds * S[2][2] * mean.hoop[a];
+      }
+  }
+
+  template <int dim>
   void
   Mechanics<dim>::add_boundary_forces(const cell_iterator & cell,
                                       const ShapeData<dim> &data,
                                       CellState &           s,
-                                      ForceTotals &         totals) const
+                                      ForceTotals &         totals,
+                                      const bool            engage_every_contact) const
   {
     ForceProfile::Scope scope(profile, ForceProfile::boundary_forces);
-    const bool          axisymmetric = geometry == MechanicsGeometry::axisymmetric;
-    const double        kappa        = penalty_factor * reference_modulus / s.h;
+    const double        kappa = penalty_factor * reference_modulus / s.h;
     s.f_boundary.assign(data.n_dofs(), dealii::Tensor<1, dim>());
 
     // The first Piola traction P N of a penalized boundary comes from the
@@ -302,6 +393,8 @@ namespace ember
         volume += s.W[q];
       }
     P_mean /= volume;
+    const MeanTestShapes mean_shapes     = mean_test_shapes(cell, data, s, volume);
+    const double         kappa_boundary = nitsche_stiffness(cell, s.h, volume);
 
     for (const ForcedFace &forced : forced_faces[cell->active_cell_index()])
       {
@@ -311,11 +404,7 @@ namespace ember
           {
             const dealii::Point<dim> &X  = face_data.points[q];
             const double              ds = face_data.JxW[q];
-            // On the axis 2 pi R vanishes; a penalty there would hold nothing,
-            // so the penalty (only: the tractions keep the true measure, or
-            // the patch test fails) is weighted by a quarter cell instead.
-            const double ds_penalty =
-              axisymmetric && X[0] < 0.25 * s.h ? face_data.mesh_JxW[q] * 2 * M_PI * 0.25 * s.h : ds;
+            const double ds_penalty = penalty_measure(face_data, q, s.h);
             dealii::Tensor<1, dim> u_q;
             for (unsigned int a = 0; a < face_data.n_dofs(); ++a)
               u_q += face_data.values(a, q) * s.u[local[a]];
@@ -328,7 +417,7 @@ namespace ember
             if (forced.contact)
               {
                 const double gap = wall.gap(X + u_q);
-                if (gap < 0 || bilateral_wall)
+                if (gap < 0 || bilateral_wall || engage_every_contact)
                   t -= kappa * gap * wall.normal;
                 totals.penetration = std::max(totals.penetration, -gap);
               }
@@ -339,20 +428,24 @@ namespace ember
                 for (unsigned int c = 0; c < dim; ++c)
                   for (unsigned int b = 0; b < dim; ++b)
                     PN[c] += P_mean[c][b] * N[b];
+                // The boundary's displacement error, in the constrained directions.
+                dealii::Tensor<1, dim> error;
                 if (forced.velocity)
                   {
                     for (unsigned int c = 0; c < dim; ++c)
                       if (prescribed_component[c])
                         {
                           t[c] += PN[c];
-                          t_penalty[c] -= kappa * (u_q[c] - face_displacement[forced.slot][q][c]);
+                          error[c] = u_q[c] - face_displacement[forced.slot][q][c];
                         }
                   }
                 else
                   {
                     t += (PN * N) * N;
-                    t_penalty -= kappa * (u_q * N) * N;
+                    error = (u_q * N) * N;
                   }
+                t_penalty -= kappa_boundary * error;
+                add_adjoint_consistency(error, N, ds, mean_shapes, s.f_boundary);
               }
             const dealii::Tensor<1, dim> measured = t * ds + t_penalty * ds_penalty;
             for (unsigned int a = 0; a < face_data.n_dofs(); ++a)
@@ -371,6 +464,25 @@ namespace ember
     for (unsigned int i = 0; i < local.size(); ++i)
       for (unsigned int c = 0; c < dim; ++c)
         relevant[c][positions[i]] += local[i][c];
+  }
+
+  template <int dim>
+  double
+  Mechanics<dim>::sub_step_from(const double spacing_bound) const
+  {
+    if (step_calibration > 0)
+      return cfl_safety * step_calibration * spacing_bound;
+    // Penalties stiffen the boundary nodes: a node of mass rho h^d / 2 on a
+    // spring beta rho c^2 h^(d-2) has omega^2 = 2 beta c^2 / h^2, which adds
+    // to the bulk's (2 c / h)^2 (Gershgorin), so the step shrinks by
+    // sqrt(1 + beta / 2); a cell with one constrained face has the Nitsche
+    // penalty beta_N M / h.
+    double beta = 0;
+    if (!contact_ids.empty())
+      beta = penalty_factor;
+    if (!strong_boundaries && !(velocity_ids.empty() && symmetry_ids.empty()))
+      beta = std::max(beta, nitsche_factor);
+    return cfl_safety * spacing_bound / std::sqrt(1 + beta / 2);
   }
 
   template <int dim>
@@ -412,14 +524,9 @@ namespace ember
     energy.dissipated       = dealii::Utilities::MPI::sum(totals.dissipated, comm);
     max_plastic_strain      = std::max(max_plastic_strain, dealii::Utilities::MPI::max(totals.plastic, comm));
     max_contact_penetration = std::max(max_contact_penetration, dealii::Utilities::MPI::max(totals.penetration, comm));
-    // Penalties stiffen the boundary nodes: a node of mass rho h^d / 2 on a
-    // spring beta rho c^2 h^(d-2) has omega^2 = 2 beta c^2 / h^2, which adds
-    // to the bulk's (2 c / h)^2 (Gershgorin), so the step shrinks by
-    // sqrt(1 + beta / 2).
-    const bool penalties =
-      !contact_ids.empty() || (!strong_boundaries && !(velocity_ids.empty() && symmetry_ids.empty()));
     const double smallest = dealii::Utilities::MPI::min(totals.step, comm);
-    stable_step           = cfl_safety * smallest / (penalties ? std::sqrt(1 + penalty_factor / 2) : 1.0);
+    last_spacing_bound    = smallest;
+    stable_step           = sub_step_from(smallest);
     if (minimum_step_fraction > 0 && initial_stable_step > 0 && stable_step < minimum_step_fraction * initial_stable_step)
       {
         // Name the place on the rank that has it.
@@ -448,10 +555,11 @@ namespace ember
   template void Mechanics<dim>::add_internal_force(const cell_iterator &, const ShapeData<dim> &, CellState &) \
     const;                                                                                                    \
   template void Mechanics<dim>::add_boundary_forces(const cell_iterator &, const ShapeData<dim> &, CellState &, \
-                                                    ForceTotals &) const;                                      \
+                                                    ForceTotals &, bool) const;                                      \
   template void Mechanics<dim>::scatter(const cell_iterator &, const std::vector<dealii::Tensor<1, dim>> &,    \
                                         std::array<std::vector<double>, dim> &) const;                         \
-  template void Mechanics<dim>::finish_forces(double, const ForceTotals &);
+  template void Mechanics<dim>::finish_forces(double, const ForceTotals &);                                  \
+  template double Mechanics<dim>::sub_step_from(double) const;
 
   EMBER_INSTANTIATE_FORCES(2)
   EMBER_INSTANTIATE_FORCES(3)

@@ -35,14 +35,40 @@ namespace ember
       prm.declare_entry("CFL safety factor",
                         "0.5",
                         Double(0, 1),
-                        "Sub-step = factor * min over points of (current length / wave speed); in "
+                        "Sub-step = factor * the critical sub-step (see Stable step estimate); in "
                         "(0, 1], since central differences are unstable beyond the critical step.");
+      prm.declare_entry("Stable step estimate",
+                        "eigenvalue",
+                        Selection("spacing|eigenvalue"),
+                        "How the critical sub-step is found. spacing: min over points of (current "
+                        "length / wave speed), divided by sqrt(1 + beta / 2) when penalties are in "
+                        "play. eigenvalue: 2 / omega_max, omega_max^2 the largest eigenvalue of "
+                        "M^-1 K estimated by Lanczos iterations on the force loop's own stiffness "
+                        "(material, F-bar, hourglass, penalties, contact) at the start; between "
+                        "estimates it follows the spacing bound. The sub-step is the CFL safety "
+                        "factor times the critical sub-step.");
+      prm.declare_entry("Eigenvalue refresh interval",
+                        "0",
+                        Integer(0),
+                        "With Stable step estimate = eigenvalue: estimate again every this many "
+                        "sub-steps as the body deforms (an estimate costs about 2 force "
+                        "evaluations an iteration, at most 50 iterations); 0: only at the start.");
       prm.declare_entry("Penalty factor",
                         "10",
                         ember::Patterns::Positive(),
-                        "beta in the penalty stiffness beta rho0 c0^2 / h of wall contact and of "
-                        "boundary conditions imposed by penalty; the sub-step shrinks by "
-                        "sqrt(1 + beta / 2) when penalties are in play.");
+                        "beta in the penalty stiffness beta rho0 c0^2 / h of wall contact; with "
+                        "Stable step estimate = spacing the sub-step shrinks by sqrt(1 + beta / 2).");
+      prm.declare_entry("Nitsche factor",
+                        "4",
+                        ember::Patterns::Positive(),
+                        "Velocity and symmetry boundaries imposed weakly (CRK, or Boundary method = "
+                        "penalty) use Nitsche's method: the consistency traction P N, its symmetric "
+                        "counterpart and a penalty kappa = factor * rho0 c0^2 |G| / V on each cell, "
+                        "|G| its constrained boundary and V its volume. Above 1 the operator is "
+                        "positive definite at rest (doc/mechanics.md), so the factor must exceed 1; "
+                        "at finite strain it needs a margin (FE with F-bar at 10% strain went "
+                        "unstable at 2). Larger values hold the boundary closer and shorten the "
+                        "stable sub-step.");
       prm.declare_entry("Hourglass stiffness",
                         "0.001",
                         ember::Patterns::Positive(),
@@ -91,10 +117,11 @@ namespace ember
                         "initial one (elements crushed so far that the run would not end); in [0, 1), "
                         "0: never.");
       prm.declare_entry("Energy error limit",
-                        "0",
+                        "0.05",
                         Double(0),
                         "Stop the run when the relative energy balance error exceeds this at the end "
-                        "of a step (an unstable or inconsistent run); 0: never.");
+                        "of a step (an unstable or inconsistent run: an explicit instability grows "
+                        "the energy without bound while the run would otherwise complete); 0: never.");
       prm.declare_entry("Verified component",
                         "x",
                         Selection("x|y|z"),
@@ -116,8 +143,8 @@ namespace ember
                         "automatic",
                         Selection("automatic|strong|penalty"),
                         "How prescribed velocities and symmetry planes are imposed: automatic "
-                        "(strongly on FE nodes, by penalty with a consistency term for CRK), or "
-                        "force one (strong needs an interpolating basis).");
+                        "(strongly on FE nodes, weakly by Nitsche's method for CRK), or force one "
+                        "(strong needs an interpolating basis; penalty means Nitsche's method).");
       for (const char *c : component_names)
         {
           const std::string component = std::string("Component ") + c;
@@ -223,6 +250,13 @@ namespace ember
                                                MechanicsGeometry::plane_strain;
     cfl_safety = scene.get_positive_double("Mechanics/CFL safety factor");
     penalty_factor        = scene.get_positive_double("Mechanics/Penalty factor");
+    nitsche_factor        = scene.get_positive_double("Mechanics/Nitsche factor");
+    if (nitsche_factor <= 1)
+      scene.fail("Mechanics/Nitsche factor",
+                 "must exceed 1: at or below it the boundary terms can make the stiffness indefinite, and the "
+                 "explicit steps then grow without bound");
+    eigenvalue_step       = scene.get("Mechanics/Stable step estimate") == "eigenvalue";
+    eigenvalue_refresh_interval = static_cast<unsigned int>(scene.get_integer("Mechanics/Eigenvalue refresh interval"));
     hourglass_stiffness   = scene.get_positive_double("Mechanics/Hourglass stiffness");
     viscosity_quadratic   = scene.get_nonnegative_double("Mechanics/Bulk viscosity quadratic");
     viscosity_linear      = scene.get_nonnegative_double("Mechanics/Bulk viscosity linear");
@@ -475,6 +509,27 @@ namespace ember
     reference_modulus        = material->density() * r.wave_speed * r.wave_speed;
     if (!(reference_modulus > 0) || !std::isfinite(reference_modulus))
       context.scene.fail("Material/Model", "the material reports no positive wave speed at rest");
+
+    // dP/dF at rest by central differences, for any model: a relative
+    // perturbation of 1e-6 is elastic for every yield strain worth the name
+    // and leaves a truncation error of order 1e-12 against round-off 1e-10.
+    const double eta = 1e-6;
+    for (unsigned int i = 0; i < 3; ++i)
+      for (unsigned int j = 0; j < 3; ++j)
+        {
+          dealii::Tensor<2, 3> P_plus, P_minus;
+          for (const int sign : {1, -1})
+            {
+              dealii::Tensor<2, 3> F = identity;
+              F[i][j] += sign * eta;
+              material->initialize_state(state.data());
+              (sign > 0 ? P_plus : P_minus) =
+                material->update(F, 0.0, initial_temperature, state.data()).first_piola_kirchhoff;
+            }
+          for (unsigned int c = 0; c < 3; ++c)
+            for (unsigned int b = 0; b < 3; ++b)
+              reference_tangent[c][b][i][j] = (P_plus[c][b] - P_minus[c][b]) / (2 * eta);
+        }
   }
 
   template <int dim>
@@ -634,7 +689,13 @@ namespace ember
       read_temperature();
     energy              = EnergyAccount();
     initial_stable_step = 0;
+    step_calibration    = 0;
     compute_forces(start_time, 0.0);
+    if (eigenvalue_step)
+      {
+        calibrate_stable_step(last_spacing_bound);
+        stable_step = sub_step_from(last_spacing_bound);
+      }
     initial_stable_step  = stable_step;
     energy.kinetic       = kinetic_energy();
     energy.initial_total = energy.kinetic + energy.stored;
@@ -747,6 +808,7 @@ namespace ember
     energy.external_work += dealii::Utilities::MPI::sum(work, comm);
     time_now += dt;
     ++n_substeps;
+    ++substeps_since_estimate;
     smallest_step = std::min(smallest_step, dt);
   }
 
@@ -762,6 +824,11 @@ namespace ember
     while (end - time_now > 1e-12 * time_step)
       {
         const double       remaining = end - time_now;
+        if (eigenvalue_step && eigenvalue_refresh_interval > 0 && substeps_since_estimate >= eigenvalue_refresh_interval)
+          {
+            calibrate_stable_step(last_spacing_bound);
+            stable_step = sub_step_from(last_spacing_bound);
+          }
         const unsigned int n         = static_cast<unsigned int>(std::ceil(remaining / stable_step - 1e-9));
         substep(remaining / std::max(n, 1u));
       }

@@ -210,6 +210,13 @@ namespace ember
     results["mechanics_unknowns"]         = static_cast<unsigned long>(n_unknowns());
     results["mechanics_substeps"]         = n_substeps;
     results["mechanics_smallest_substep"] = smallest_step;
+    if (eigenvalue_step)
+      {
+        // The critical step 2 / omega_max over the spacing bound: what the
+        // basis and the boundary terms make of min(length / wave speed).
+        results["mechanics_critical_step_ratio"] = step_calibration;
+        results["mechanics_eigenvalue_estimates"] = n_eigenvalue_estimates;
+      }
     results["max_energy_balance_error"]   = max_energy_error;
     // The temperature the points see (K): their adiabatic update, or the field's.
     // And the part of the dissipated energy that the bulk viscosity did.

@@ -40,8 +40,10 @@ namespace ember
    * inside each step advance(t, dt) of the simulation's clock.
    *
    * Boundary conditions: prescribed velocity per component and symmetry
-   * planes (strongly on FE nodes; on CRK by a penalty with a consistency
-   * term), tractions, and a rigid frictionless wall by penalty contact.
+   * planes (strongly on FE nodes; on CRK weakly, by Nitsche's method),
+   * tractions, and a rigid frictionless wall by penalty contact. The CFL
+   * sub-step comes from an estimate of the largest eigenvalue of M^-1 K
+   * (stable_step.cc) or from the spacing bound alone.
    * Energies are accounted every step.
    *
    * The material sees the temperature field when one is published
@@ -162,6 +164,7 @@ namespace ember
     MechanicsGeometry              geometry;
     double                         cfl_safety;
     double                         penalty_factor;
+    double                         nitsche_factor;
     double                         hourglass_stiffness;
     /** The hourglass control of FE cells integrated at one point; null otherwise. */
     std::unique_ptr<HourglassControl<dim>> hourglass;
@@ -177,6 +180,18 @@ namespace ember
     double specific_heat;
     double minimum_step_fraction;
     double initial_stable_step = 0;
+    /** Whether the sub-step comes from an estimate of the largest eigenvalue (else the spacing bound alone). */
+    bool         eigenvalue_step = false;
+    unsigned int eigenvalue_refresh_interval = 0;
+    /** Lanczos iterations: at most this many, until the Ritz residual bound is below the tolerance. */
+    static constexpr unsigned int max_eigenvalue_iterations = 50;
+    static constexpr double       eigenvalue_tolerance      = 1e-3;
+    /** The critical step 2 / omega_max over the spacing bound, from the estimates (0: none yet). */
+    double        step_calibration        = 0;
+    double        last_spacing_bound      = 0;
+    unsigned int  eigenvalue_iterations   = 0;
+    unsigned long n_eigenvalue_estimates  = 0;
+    unsigned long substeps_since_estimate = 0;
     unsigned int verified_component;
 
     /** The temperature field, if one is published: the material sees it, and gets the heat. */
@@ -245,6 +260,8 @@ namespace ember
     double         stable_step             = 0;
     double         smallest_step           = 0;
     double         reference_modulus       = 0; ///< rho0 c0^2 of the virgin material
+    /** dP/dF of the virgin material at rest: the symmetric Nitsche term's linearized traction. */
+    dealii::Tensor<4, 3> reference_tangent;
     unsigned long  n_substeps              = 0;
     double         max_plastic_strain      = 0;
     double         max_energy_error        = 0;
@@ -349,9 +366,58 @@ namespace ember
     /** s.f = -int P : Grad w_cI (with the hoop term of an axisymmetric radial test function). */
     void
     add_internal_force(const cell_iterator &cell, const ShapeData<dim> &data, CellState &s) const;
-    /** s.f_boundary: tractions, wall contact and penalties of the cell's boundary faces. */
+    /**
+     * s.f_boundary: tractions, wall contact (on every contact face if
+     * @p engage_every_contact) and the Nitsche terms of the cell's boundary faces.
+     */
     void
-    add_boundary_forces(const cell_iterator &cell, const ShapeData<dim> &data, CellState &s, ForceTotals &totals) const;
+    add_boundary_forces(const cell_iterator & cell,
+                        const ShapeData<dim> &data,
+                        CellState &           s,
+                        ForceTotals &         totals,
+                        bool                  engage_every_contact) const;
+
+    /** The stress of @p s's deformation on copies of the points' histories: a force probe that leaves no trace. */
+    void
+    probe_material(const cell_iterator &cell, const ShapeData<dim> &data, CellState &s) const;
+    /** The force (internal and boundary) at the current displacement, nothing committed. */
+    void
+    probe_forces(std::array<std::vector<double>, dim> &force);
+    /** y <- M^-1/2 K M^-1/2 y with K the current stiffness, by central differences of probe forces. */
+    void
+    apply_scaled_stiffness(std::array<std::vector<double>, dim> &y);
+    /** omega_max = sqrt(largest eigenvalue of M^-1 K) by Lanczos iterations. */
+    double
+    largest_frequency();
+    /** Sets step_calibration from a new estimate at the state whose spacing bound is @p spacing_bound. */
+    void
+    calibrate_stable_step(double spacing_bound);
+    /** The sub-step from the spacing bound: calibrated by the eigenvalue estimate, or the penalty-shrunk bound. */
+    double
+    sub_step_from(double spacing_bound) const;
+
+    /** Cell means of each unknown's test gradient (and of N / r, axisymmetric), for the Nitsche term. */
+    struct MeanTestShapes
+    {
+      std::vector<dealii::Tensor<1, dim>> gradient;
+      std::vector<double>                 hoop;
+    };
+    /** The measure a penalty acts with at point @p q of a face (away from the axis, the face's own). */
+    double
+    penalty_measure(const ShapeData<dim> &face_data, unsigned int q, double h) const;
+    /** kappa of the Nitsche boundary terms of @p cell: the Nitsche factor times the cell's coercivity bound. */
+    double
+    nitsche_stiffness(const cell_iterator &cell, double h, double volume) const;
+    /** The means, if a face of @p cell is penalized; empty otherwise. */
+    MeanTestShapes
+    mean_test_shapes(const cell_iterator &cell, const ShapeData<dim> &data, const CellState &s, double volume) const;
+    /** Nitsche's symmetric term of one boundary point with displacement error @p error, added to @p force. */
+    void
+    add_adjoint_consistency(const dealii::Tensor<1, dim> &       error,
+                            const dealii::Tensor<1, dim> &       N,
+                            double                               ds,
+                            const MeanTestShapes &               mean,
+                            std::vector<dealii::Tensor<1, dim>> &force) const;
     /** Add a cell's forces @p local into the rank's @p relevant ones. */
     void
     scatter(const cell_iterator &                      cell,

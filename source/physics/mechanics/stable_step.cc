@@ -1,0 +1,304 @@
+// The stable sub-step from the spectrum of the discrete operator: a few Lanczos
+// iterations on M^-1/2 K M^-1/2, K the stiffness of the current state applied
+// by central differences of the force, so that every term the force loop has
+// (material, F-bar, hourglass control, penalties, Nitsche terms, contact) is in
+// the estimate without a stiffness matrix of its own.
+
+#include <deal.II/base/function.h>
+#include <deal.II/base/mpi.h>
+
+#include <ember/base/input_error.h>
+#include <ember/geometry/domain.h>
+#include <ember/physics/mechanics/mechanics.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <utility>
+#include <limits>
+#include <string>
+
+namespace ember
+{
+  namespace
+  {
+    /**
+     * A start vector entry in [-1, 1] that depends on the position only (and
+     * the component), so that every partition and numbering starts alike.
+     */
+    template <int dim>
+    class StartVector : public dealii::Function<dim>
+    {
+    public:
+      explicit StartVector(const unsigned int component)
+        : component(component)
+      {}
+      double
+      value(const dealii::Point<dim> &p, const unsigned int = 0) const override
+      {
+        std::uint64_t x = 0x9E3779B97F4A7C15ull * (component + 1);
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            // The coordinate rounded to 1e-12 of a metre, so that round-off cannot tell two partitions apart.
+            x ^= static_cast<std::uint64_t>(std::llround(p[d] * 1e12)) + 0x9E3779B97F4A7C15ull + (x << 6) + (x >> 2);
+            x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+            x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+            x ^= x >> 31;
+          }
+        return 2.0 * static_cast<double>(x >> 11) / static_cast<double>(1ull << 53) - 1.0;
+      }
+
+    private:
+      unsigned int component;
+    };
+
+    /**
+     * The largest eigenvalue of the symmetric tridiagonal matrix with
+     * diagonal @p alpha and off-diagonal beta[0 .. n-2] (bisection on Sturm
+     * counts), and the last component of its unit eigenvector (the
+     * three-term recurrence, which is stable for an extreme eigenvalue).
+     */
+    std::pair<double, double>
+    largest_ritz_pair(const std::vector<double> &alpha, const std::vector<double> &beta)
+    {
+      const std::size_t n = alpha.size();
+      // Gershgorin brackets the spectrum.
+      double low = std::numeric_limits<double>::max(), high = -low;
+      for (std::size_t i = 0; i < n; ++i)
+        {
+          const double radius = (i > 0 ? std::abs(beta[i - 1]) : 0.0) + (i + 1 < n ? std::abs(beta[i]) : 0.0);
+          low                 = std::min(low, alpha[i] - radius);
+          high                = std::max(high, alpha[i] + radius);
+        }
+      // Eigenvalues above x: sign changes of the Sturm sequence.
+      const auto count_above = [&](const double x) {
+        unsigned int above = 0;
+        double       d     = 1;
+        for (std::size_t i = 0; i < n; ++i)
+          {
+            const double coupling = i > 0 ? beta[i - 1] * beta[i - 1] : 0.0;
+            d                     = alpha[i] - x - (i > 0 ? coupling / d : 0.0);
+            if (d == 0)
+              d = 1e-300;
+            if (d > 0)
+              ++above;
+          }
+        return above;
+      };
+      for (unsigned int iteration = 0; iteration < 200 && high - low > 1e-15 * std::abs(high); ++iteration)
+        {
+          const double middle = 0.5 * (low + high);
+          (count_above(middle) > 0 ? low : high) = middle;
+        }
+      const double theta = high;
+      std::vector<double> s(n);
+      s[0] = 1;
+      if (n > 1)
+        s[1] = (theta - alpha[0]) / beta[0];
+      for (std::size_t i = 1; i + 1 < n; ++i)
+        s[i + 1] = ((theta - alpha[i]) * s[i] - beta[i - 1] * s[i - 1]) / beta[i];
+      double norm = 0;
+      for (const double v : s)
+        norm += v * v;
+      return {theta, s[n - 1] / std::sqrt(norm)};
+    }
+  } // namespace
+
+  template <int dim>
+  void
+  Mechanics<dim>::probe_material(const cell_iterator &cell, const ShapeData<dim> &data, CellState &s) const
+  {
+    // The material answers on a copy of each point's history: a probe must
+    // leave no trace.
+    std::vector<double> history(material->n_state_variables());
+    s.P.resize(data.n_points());
+    for (unsigned int q = 0; q < data.n_points(); ++q)
+      {
+        const double *state = material_state.at(cell, q);
+        std::copy(state, state + history.size(), history.begin());
+        s.P[q] = material->update(s.F_material[q], stable_step, points.at(cell, q).temperature, history.data())
+                   .first_piola_kirchhoff;
+      }
+    if (use_mean_dilatation)
+      MeanDilatation::effective_stresses(
+        s.F, s.F_material, s.W, geometry == MechanicsGeometry::plane_strain ? 2 : 3, s.P);
+  }
+
+  template <int dim>
+  void
+  Mechanics<dim>::probe_forces(std::array<std::vector<double>, dim> &force)
+  {
+    // relevant_force and internal_force are work space here: the step's own
+    // forces live in f and f_boundary, which a probe does not touch.
+    for (unsigned int c = 0; c < dim; ++c)
+      std::fill(relevant_force[c].begin(), relevant_force[c].end(), 0.0);
+    CellState   s;
+    ForceTotals totals;
+    for (const auto &cell : context.domain.triangulation().active_cell_iterators())
+      if (cell->is_locally_owned() && totals.failure.empty())
+        {
+          const ShapeData<dim> &data = cell_shape(cell);
+          if (!cell_kinematics(cell, data, s, totals))
+            break;
+          probe_material(cell, data, s);
+          add_internal_force(cell, data, s);
+          if (hourglass)
+            hourglass->add_forces(cell->active_cell_index(), s.u, s.f);
+          scatter(cell, s.f, relevant_force);
+          if (!forced_faces[cell->active_cell_index()].empty())
+            {
+              // A face at the wall is in contact on one side of the probe
+              // only; the estimate must see the contact's full stiffness.
+              add_boundary_forces(cell, data, s, totals, true);
+              scatter(cell, s.f_boundary, relevant_force);
+            }
+        }
+    const MPI_Comm comm = context.domain.communicator();
+    if (dealii::Utilities::MPI::max(totals.failure.empty() ? 0 : 1, comm) > 0)
+      throw RunError("mechanics: the stable-step estimate's probe found an inadmissible state (" + totals.failure +
+                     ") at t = " + std::to_string(time_now) + " s");
+    for (unsigned int c = 0; c < dim; ++c)
+      {
+        internal_force[c] = 0;
+        internal_force[c].add(relevant_indices, relevant_force[c]);
+        internal_force[c].compress(dealii::VectorOperation::add);
+        force[c].resize(owned_indices.size());
+        internal_force[c].extract_subvector_to(owned_indices, force[c]);
+      }
+  }
+
+  template <int dim>
+  void
+  Mechanics<dim>::apply_scaled_stiffness(std::array<std::vector<double>, dim> &y)
+  {
+    // y <- M^-1/2 K M^-1/2 y, K y = -(f(u + eps x) - f(u - eps x)) / (2 eps):
+    // the perturbation is a strain of about 1e-7, far inside any yield
+    // surface's elastic range yet far above round-off.
+    double h = std::numeric_limits<double>::max();
+    for (const auto &cell : context.domain.triangulation().active_cell_iterators())
+      if (cell->is_locally_owned())
+        h = std::min(h, cell_size[cell->active_cell_index()]);
+    h = dealii::Utilities::MPI::min(h, context.domain.communicator());
+    std::array<std::vector<double>, dim> x = y;
+    double                               largest = 0;
+    for (unsigned int c = 0; c < dim; ++c)
+      for (unsigned int k = 0; k < owned_indices.size(); ++k)
+        {
+          x[c][k] /= std::sqrt(lumped_mass[k]);
+          largest = std::max(largest, std::abs(x[c][k]));
+        }
+    largest          = dealii::Utilities::MPI::max(largest, context.domain.communicator());
+    const double eps = 1e-7 * h / largest;
+
+    const std::array<std::vector<double>, dim> u_start = u;
+    std::array<std::vector<double>, dim>       plus, minus;
+    for (const double sign : {1.0, -1.0})
+      {
+        for (unsigned int c = 0; c < dim; ++c)
+          for (unsigned int k = 0; k < owned_indices.size(); ++k)
+            u[c][k] = u_start[c][k] + sign * eps * x[c][k];
+        communicate_displacement();
+        probe_forces(sign > 0 ? plus : minus);
+      }
+    u = u_start;
+    communicate_displacement();
+    for (unsigned int c = 0; c < dim; ++c)
+      for (unsigned int k = 0; k < owned_indices.size(); ++k)
+        y[c][k] = -(plus[c][k] - minus[c][k]) / (2 * eps) / std::sqrt(lumped_mass[k]);
+    // Held unknowns do not move: they are outside the operator.
+    for (const HeldUnknown &h_unknown : held)
+      y[h_unknown.component][h_unknown.k] = 0;
+  }
+
+  template <int dim>
+  double
+  Mechanics<dim>::largest_frequency()
+  {
+    dealii::TimerOutput::Scope scope(context.timer, "mechanics: stable-step estimate");
+    const MPI_Comm             comm = context.domain.communicator();
+    const auto                 dot  = [&](const auto &a, const auto &b) {
+      double sum = 0;
+      for (unsigned int c = 0; c < dim; ++c)
+        for (unsigned int k = 0; k < owned_indices.size(); ++k)
+          sum += a[c][k] * b[c][k];
+      return dealii::Utilities::MPI::sum(sum, comm);
+    };
+    const auto scale = [](auto &a, const double factor) {
+      for (auto &component : a)
+        for (double &value : component)
+          value *= factor;
+    };
+    std::array<std::vector<double>, dim> q, q_previous;
+    for (unsigned int c = 0; c < dim; ++c)
+      {
+        basis().interpolate(StartVector<dim>(c), owned_work_vector[c]);
+        q[c].resize(owned_indices.size());
+        owned_work_vector[c].extract_subvector_to(owned_indices, q[c]);
+        q_previous[c].assign(owned_indices.size(), 0.0);
+      }
+    for (const HeldUnknown &h : held)
+      q[h.component][h.k] = 0;
+    scale(q, 1.0 / std::sqrt(dot(q, q)));
+
+    // Lanczos on the symmetric M^-1/2 K M^-1/2: the largest Ritz value of
+    // the tridiagonal T converges to omega_max^2 far faster than power
+    // iterations, and stays below it. It stops once the residual bound of its
+    // Ritz pair, beta_j |s_j|, is below the tolerance; the estimate used is
+    // the Ritz value plus that bound.
+    std::vector<double> alpha, beta;
+    double              omega_squared = 0;
+    for (eigenvalue_iterations = 0; eigenvalue_iterations < max_eigenvalue_iterations;)
+      {
+        std::array<std::vector<double>, dim> w = q;
+        apply_scaled_stiffness(w);
+        ++eigenvalue_iterations;
+        alpha.push_back(dot(w, q));
+        for (unsigned int c = 0; c < dim; ++c)
+          for (unsigned int k = 0; k < owned_indices.size(); ++k)
+            w[c][k] -= alpha.back() * q[c][k] + (beta.empty() ? 0.0 : beta.back()) * q_previous[c][k];
+        beta.push_back(std::sqrt(dot(w, w)));
+        const auto [ritz, last_component] = largest_ritz_pair(alpha, beta);
+        const double residual             = beta.back() * std::abs(last_component);
+        omega_squared                     = ritz + residual;
+        if (residual < eigenvalue_tolerance * ritz || !(beta.back() > 1e-14 * std::abs(alpha.back())))
+          break;
+        q_previous = std::move(q);
+        q          = std::move(w);
+        scale(q, 1.0 / beta.back());
+      }
+    if (!(omega_squared > 0) || !std::isfinite(omega_squared))
+      throw RunError("mechanics: the stable-step estimate found no positive stiffness (largest eigenvalue " +
+                     std::to_string(omega_squared) + ") at t = " + std::to_string(time_now) + " s");
+    return std::sqrt(omega_squared);
+  }
+
+  template <int dim>
+  void
+  Mechanics<dim>::calibrate_stable_step(const double spacing_bound)
+  {
+    // The critical step 2 / omega_max against the spacing bound min(length /
+    // wave speed) at the same state: the ratio is what the discretization
+    // (basis, penalties) makes of the bound. Between estimates the bound
+    // follows the deformation and the wave speeds; the ratio only ever falls,
+    // so an estimate at a softened (yielding) state cannot lengthen the step.
+    const double omega = largest_frequency();
+    const double ratio = 2.0 / omega / spacing_bound;
+    context.log << "  mechanics: omega_max = " << omega << " 1/s after " << eigenvalue_iterations
+                << " Lanczos iterations at t = " << time_now << " s: critical sub-step " << 2.0 / omega << " s, "
+                << ratio << " times the spacing bound" << std::endl;
+    step_calibration   = step_calibration > 0 ? std::min(step_calibration, ratio) : ratio;
+    ++n_eigenvalue_estimates;
+    substeps_since_estimate = 0;
+  }
+
+#define EMBER_INSTANTIATE(dim)                                                                            \
+  template void   Mechanics<dim>::probe_material(const cell_iterator &, const ShapeData<dim> &, CellState &) \
+    const;                                                                                                \
+  template void   Mechanics<dim>::probe_forces(std::array<std::vector<double>, dim> &);                   \
+  template void   Mechanics<dim>::apply_scaled_stiffness(std::array<std::vector<double>, dim> &);         \
+  template double Mechanics<dim>::largest_frequency();                                                    \
+  template void   Mechanics<dim>::calibrate_stable_step(double);
+  EMBER_INSTANTIATE(2)
+  EMBER_INSTANTIATE(3)
+#undef EMBER_INSTANTIATE
+} // namespace ember
