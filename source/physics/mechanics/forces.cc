@@ -280,15 +280,20 @@ namespace ember
   }
 
   template <int dim>
+  bool
+  Mechanics<dim>::on_axis(const dealii::Point<dim> &X, const double h) const
+  {
+    return geometry == MechanicsGeometry::axisymmetric && X[0] < 0.25 * h;
+  }
+
+  template <int dim>
   double
   Mechanics<dim>::penalty_measure(const ShapeData<dim> &face_data, const unsigned int q, const double h) const
   {
     // On the axis 2 pi R vanishes; a penalty there would hold nothing, so the
     // penalty (only: the tractions keep the true measure, or the patch test
     // fails) is weighted by a quarter cell instead.
-    const bool axisymmetric = geometry == MechanicsGeometry::axisymmetric;
-    return axisymmetric && face_data.points[q][0] < 0.25 * h ? face_data.mesh_JxW[q] * 2 * M_PI * 0.25 * h :
-                                                              face_data.JxW[q];
+    return on_axis(face_data.points[q], h) ? face_data.mesh_JxW[q] * 2 * M_PI * 0.25 * h : face_data.JxW[q];
   }
 
   template <int dim>
@@ -300,14 +305,17 @@ namespace ember
     // P-wave modulus, |G| the cell's penalized boundary, V its volume: the
     // cell's energy is at least V eps_mean : C : eps_mean (Jensen), and
     // Cauchy-Schwarz and Young bound the consistency term by that energy plus
-    // M |G| / V int |u|^2. The Nitsche factor is kappa over that bound.
+    // M |G| / V int |u|^2. The Nitsche factor is kappa over that bound. (The
+    // axis, where both Nitsche terms vanish with 2 pi R, is held by the plain
+    // penalty and left out of |G|.)
     double measure = 0;
     for (const ForcedFace &forced : forced_faces[cell->active_cell_index()])
       if (forced.penalized)
         {
           const ShapeData<dim> &face_data = face_shape(cell, forced.face);
           for (unsigned int q = 0; q < face_data.n_points(); ++q)
-            measure += penalty_measure(face_data, q, h);
+            if (!on_axis(face_data.points[q], h))
+              measure += face_data.JxW[q];
         }
     return nitsche_factor * reference_modulus * measure / volume;
   }
@@ -444,7 +452,9 @@ namespace ember
                     t += (PN * N) * N;
                     error = (u_q * N) * N;
                   }
-                t_penalty -= kappa_boundary * error;
+                // On the axis the Nitsche terms vanish with 2 pi R: a plain
+                // penalty holds u_r = 0 there.
+                t_penalty -= (on_axis(X, s.h) ? kappa : kappa_boundary) * error;
                 add_adjoint_consistency(error, N, ds, mean_shapes, s.f_boundary);
               }
             const dealii::Tensor<1, dim> measured = t * ds + t_penalty * ds_penalty;

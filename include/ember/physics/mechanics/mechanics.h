@@ -402,6 +402,9 @@ namespace ember
       std::vector<dealii::Tensor<1, dim>> gradient;
       std::vector<double>                 hoop;
     };
+    /** Whether reference point @p X of an axisymmetric body is on the axis (within a quarter cell). */
+    bool
+    on_axis(const dealii::Point<dim> &X, double h) const;
     /** The measure a penalty acts with at point @p q of a face (away from the axis, the face's own). */
     double
     penalty_measure(const ShapeData<dim> &face_data, unsigned int q, double h) const;
