@@ -88,9 +88,40 @@ namespace ember
     }
   } // namespace
 
-  SymmetricEigenpairs
-  symmetric_eigenpairs(const dealii::SymmetricTensor<2, 3> &A)
+  namespace
   {
+    /**
+     * The power of two nearest the largest entry's magnitude (0 for a zero
+     * tensor): the invariants are cubes of the entries, which underflow for
+     * a tensor of 1e-110 (and overflow for one of 1e110), so both functions
+     * work on A / scale. A power of two divides exactly, and by ldexp: the
+     * reciprocal of a subnormal scale would overflow.
+     */
+    int
+    binary_exponent_of(const dealii::SymmetricTensor<2, 3> &A)
+    {
+      double largest = 0;
+      for (unsigned int i = 0; i < 3; ++i)
+        for (unsigned int j = i; j < 3; ++j)
+          largest = std::max(largest, std::abs(A[i][j]));
+      int exponent = 0;
+      std::frexp(largest, &exponent);
+      return exponent;
+    }
+
+    dealii::SymmetricTensor<2, 3>
+    times_power_of_two(const dealii::SymmetricTensor<2, 3> &A, const int exponent)
+    {
+      dealii::SymmetricTensor<2, 3> B;
+      for (unsigned int i = 0; i < 3; ++i)
+        for (unsigned int j = i; j < 3; ++j)
+          B[i][j] = std::ldexp(A[i][j], exponent);
+      return B;
+    }
+
+    SymmetricEigenpairs
+    eigenpairs_of_normalized(const dealii::SymmetricTensor<2, 3> &A)
+    {
     SymmetricEigenpairs  result;
     const DeviatoricSplit s = split(A);
     if (isotropic(s))
@@ -135,15 +166,33 @@ namespace ember
     result.values[2]  = s.mean + c + t * b;
     result.vectors[2] = sin_phi * u1 + cos_phi * u2;
     return result;
+    }
+
+    double
+    smallest_of_normalized(const dealii::SymmetricTensor<2, 3> &A)
+    {
+      const DeviatoricSplit s = split(A);
+      if (isotropic(s))
+        return s.mean;
+      const auto [theta, r] = lode_angle_and_radius(s);
+      return s.mean + r * std::cos(theta + 2 * M_PI / 3);
+    }
+  } // namespace
+
+  SymmetricEigenpairs
+  symmetric_eigenpairs(const dealii::SymmetricTensor<2, 3> &A)
+  {
+    const int           exponent = binary_exponent_of(A);
+    SymmetricEigenpairs result   = eigenpairs_of_normalized(times_power_of_two(A, -exponent));
+    for (double &value : result.values)
+      value = std::ldexp(value, exponent);
+    return result;
   }
 
   double
   smallest_eigenvalue(const dealii::SymmetricTensor<2, 3> &A)
   {
-    const DeviatoricSplit s = split(A);
-    if (isotropic(s))
-      return s.mean;
-    const auto [theta, r] = lode_angle_and_radius(s);
-    return s.mean + r * std::cos(theta + 2 * M_PI / 3);
+    const int exponent = binary_exponent_of(A);
+    return std::ldexp(smallest_of_normalized(times_power_of_two(A, -exponent)), exponent);
   }
 } // namespace ember

@@ -2,6 +2,7 @@
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/grid/grid_tools.h>
 #include <deal.II/grid/grid_tools_cache.h>
+#include <deal.II/lac/la_parallel_vector.h>
 
 #include <ember/base/input_error.h>
 #include <ember/base/scene.h>
@@ -56,7 +57,10 @@ namespace ember
     prm.declare_entry("Jitter",
                       "0",
                       Double(0, 0.45),
-                      "Move interior particles randomly by up to this fraction of their spacing.");
+                      "Move interior particles randomly by up to this fraction of their spacing, "
+                      "in each direction (with Euclidean windows a hash of the seed and the "
+                      "particle's site, the same on any number of ranks; with conforming windows "
+                      "a random sequence over the serial mesh's numbering).");
     prm.declare_entry("Jitter seed", "1", Integer(0), "Seed of the jitter's random numbers.");
     prm.leave_subsection();
   }
@@ -107,7 +111,8 @@ namespace ember
                                                      scene.get_integer("Discretization/CRK/Particle degree"),
                                                      scene.get_double("Discretization/CRK/Jitter"),
                                                      scene.get_integer("Discretization/CRK/Jitter seed"),
-                                                     normalized_support);
+                                                     normalized_support,
+                                                     distance_type != "euclidean");
     count_coincident_pairs();
     build_distances();
     find_candidates(support == rk::ReproducingKernel<dim>::Support::tensor_product);
@@ -123,15 +128,24 @@ namespace ember
     // Particles on the two faces of a crack share a site. Euclidean windows
     // cannot tell them apart: their shape functions are identical and the
     // matrix singular (CG still finds u^h; a direct solver does not).
-    std::vector<unsigned int> order(cloud->size());
+    // Each rank counts the pairs whose first particle (by id) it owns.
+    std::vector<unsigned int> order(cloud->n_local());
     std::iota(order.begin(), order.end(), 0);
+    const auto site = [&](const unsigned int k) -> const dealii::Point<dim> & {
+      return cloud->position(cloud->global_id(k));
+    };
     std::sort(order.begin(), order.end(), [&](const unsigned int a, const unsigned int b) {
-      return std::lexicographical_compare(&cloud->position(a)[0], &cloud->position(a)[0] + dim,
-                                          &cloud->position(b)[0], &cloud->position(b)[0] + dim);
+      return std::lexicographical_compare(&site(a)[0], &site(a)[0] + dim, &site(b)[0], &site(b)[0] + dim);
     });
+    unsigned int pairs = 0;
     for (unsigned int k = 1; k < order.size(); ++k)
-      if (cloud->position(order[k]).distance(cloud->position(order[k - 1])) < 1e-10 * cloud->spacing(order[k]))
-        ++n_coincident_pairs;
+      {
+        const unsigned int I = cloud->global_id(order[k - 1]), J = cloud->global_id(order[k]);
+        if (site(order[k]).distance(site(order[k - 1])) < 1e-10 * cloud->spacing(J) &&
+            cloud->locally_owned().is_element(std::min(I, J)))
+          ++pairs;
+      }
+    n_coincident_pairs = dealii::Utilities::MPI::sum(pairs, domain.communicator());
   }
 
   template <int dim>
@@ -305,7 +319,7 @@ namespace ember
         if (!correct)
           continue;
         auto        g = grad_psi[i];
-        const auto &e = eta[cand[i]];
+        const auto &e = eta[cloud->local_index(cand[i])];
         const auto  z = neighbors[i].offset / neighbors[i].support;
         for (unsigned int k = 0; k < n_vci_monomials; ++k)
           {
@@ -383,8 +397,26 @@ namespace ember
     const unsigned int m            = kernel->order() == 1 ? 1 : 1 + dim;
     const bool         axisymmetric = domain.axisymmetric();
     n_vci_monomials                 = m;
-    const unsigned int        N = cloud->size();
-    std::vector<double>       A(N * m * m, 0.0), R(N * m * dim, 0.0);
+    // The sums of each particle over the quadrature points of every rank:
+    // a block of m * m (A) and m * dim (R) entries a particle, each rank
+    // adding into the blocks of the particles its cells reach, the owners
+    // summing them, and every rank reading back those it keeps.
+    const unsigned int block = m * m + m * dim;
+    const auto         N     = static_cast<dealii::types::global_dof_index>(cloud->size());
+    dealii::IndexSet   owned_entries(N * block), relevant_entries(N * block);
+    for (const auto I : owned)
+      owned_entries.add_range(I * block, (I + 1) * block);
+    for (const auto I : relevant)
+      relevant_entries.add_range(I * block, (I + 1) * block);
+    owned_entries.compress();
+    relevant_entries.compress();
+    dealii::LinearAlgebra::distributed::Vector<double> sums(owned_entries, relevant_entries, domain.communicator());
+    const auto A = [&](const unsigned int I, const unsigned int l, const unsigned int k) -> double & {
+      return sums(static_cast<dealii::types::global_dof_index>(I) * block + l * m + k);
+    };
+    const auto R = [&](const unsigned int I, const unsigned int l, const unsigned int j) -> double & {
+      return sums(static_cast<dealii::types::global_dof_index>(I) * block + m * m + l * dim + j);
+    };
     ShapeData<dim>            data;
     std::vector<double>       q(m);
     dealii::Table<2, double>  windows;
@@ -410,14 +442,13 @@ namespace ember
                 for (unsigned int l = 0; l < m; ++l)
                   {
                     for (unsigned int k = 0; k < m; ++k)
-                      A[(I * m + l) * m + k] += q[k] * q[l] * phi * w;
+                      A(I, l, k) += q[k] * q[l] * phi * w;
                     for (unsigned int j = 0; j < dim; ++j)
                       {
                         const double dp = (l == 0 || l - 1 != j) ? 0.0 : 1.0 / a;
-                        R[(I * m + l) * dim + j] -=
-                          (data.gradients(i, p)[j] * q[l] + data.values(i, p) * dp) * w;
+                        R(I, l, j) -= (data.gradients(i, p)[j] * q[l] + data.values(i, p) * dp) * w;
                       }
-                    R[(I * m + l) * dim] -= data.values(i, p) * q[l] * hoop;
+                    R(I, l, 0) -= data.values(i, p) * q[l] * hoop;
                   }
               }
           for (const unsigned int f : cell->face_indices())
@@ -433,33 +464,33 @@ namespace ember
                         {
                           const double ql = l == 0 ? 1.0 : z[l - 1];
                           for (unsigned int j = 0; j < dim; ++j)
-                            R[(I * m + l) * dim + j] +=
-                              data.values(i, p) * ql * data.normals[p][j] * data.JxW[p];
+                            R(I, l, j) += data.values(i, p) * ql * data.normals[p][j] * data.JxW[p];
                         }
                     }
               }
         }
-    const MPI_Comm comm = domain.communicator();
-    MPI_Allreduce(MPI_IN_PLACE, A.data(), A.size(), MPI_DOUBLE, MPI_SUM, comm);
-    MPI_Allreduce(MPI_IN_PLACE, R.data(), R.size(), MPI_DOUBLE, MPI_SUM, comm);
+    sums.compress(dealii::VectorOperation::add);
+    sums.update_ghost_values();
 
-    eta.assign(N, std::vector<double>(m * dim, 0.0));
+    // eta of every particle this rank's cells reach, by its place in the cloud.
+    eta.assign(cloud->n_local(), std::vector<double>(m * dim, 0.0));
     dealii::FullMatrix<double> a(m, m), inverse(m, m);
-    for (unsigned int I = 0; I < N; ++I)
+    for (const auto I : relevant)
       {
-        if (A[I * m * m] == 0)
+        if (A(I, 0, 0) == 0)
           continue; // no quadrature point of any cell sees this particle
         for (unsigned int l = 0; l < m; ++l)
           for (unsigned int k = 0; k < m; ++k)
-            a(l, k) = A[(I * m + l) * m + k];
+            a(l, k) = A(I, l, k);
         inverse.invert(a);
+        auto &e = eta[cloud->local_index(I)];
         for (unsigned int k = 0; k < m; ++k)
           for (unsigned int j = 0; j < dim; ++j)
             {
               double v = 0;
               for (unsigned int l = 0; l < m; ++l)
-                v += inverse(k, l) * R[(I * m + l) * dim + j];
-              eta[I][k * dim + j] = v;
+                v += inverse(k, l) * R(I, l, j);
+              e[k * dim + j] = v;
             }
       }
   }

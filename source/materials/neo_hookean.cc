@@ -1,5 +1,6 @@
 #include <deal.II/base/symmetric_tensor.h>
 
+#include <ember/base/symmetric_eigen.h>
 #include <ember/materials/neo_hookean.h>
 
 #include <algorithm>
@@ -66,8 +67,12 @@ namespace ember
     // solver's stable step, finite there.
     const double mu_J               = mu - lambda * log_J;
     const double modulus            = std::max({(lambda + 2 * mu_J) / J, mu_J / J, mu / J});
-    const auto   principal_stresses = dealii::eigenvalues(dealii::symmetrize(response.cauchy));
-    const double sigma_max          = *std::max_element(principal_stresses.begin(), principal_stresses.end());
+    // The largest principal stress as minus the smallest of -sigma: from the
+    // invariants, real for a (nearly) isotropic stress, where
+    // dealii::eigenvalues' closed form can return NaN by round-off, and
+    // scaled, so that a tiny stress (1e-310 Pa ahead of a wave in a
+    // 300 x 300 CRK run) does not underflow it.
+    const double sigma_max          = -smallest_eigenvalue(-dealii::symmetrize(response.cauchy));
     const double rho                = rho0 / J;
     response.wave_speed             = std::sqrt((modulus + std::max(sigma_max, 0.0)) / rho);
     return response;

@@ -5,14 +5,18 @@
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping_q.h>
+#include <deal.II/lac/la_parallel_vector.h>
 #include <deal.II/numerics/rtree.h>
 
+#include <ember/base/input_error.h>
 #include <ember/geometry/domain.h>
 #include <ember/rk/particle_cloud.h>
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <cstdint>
+#include <map>
 #include <random>
 
 namespace ember
@@ -137,7 +141,29 @@ namespace ember
                                       const unsigned int degree,
                                       const double       jitter,
                                       const unsigned int seed,
-                                      const double       normalized_support)
+                                      const double       normalized_support,
+                                      const bool         with_paths)
+    {
+      if (with_paths)
+        build_from_serial_mesh(domain, degree, jitter, seed);
+      else
+        build_distributed(domain, degree, jitter, seed, normalized_support);
+      supports.resize(spacings.size());
+      for (unsigned int k = 0; k < spacings.size(); ++k)
+        {
+          supports[k]     = normalized_support * spacings[k];
+          largest_support = std::max(largest_support, supports[k]);
+        }
+      largest_support = dealii::Utilities::MPI::max(largest_support, domain.communicator());
+      index           = std::make_shared<SpatialIndex>(positions);
+    }
+
+    template <int dim>
+    void
+    ParticleCloud<dim>::build_from_serial_mesh(const Domain<dim> &domain,
+                                               const unsigned int degree,
+                                               const double       jitter,
+                                               const unsigned int seed)
     {
       const dealii::Triangulation<dim> &mesh = domain.serial_triangulation();
       const dealii::FE_Q<dim>           fe(degree);
@@ -163,9 +189,11 @@ namespace ember
       positions.resize(n);
       volumes.resize(n);
       spacings.resize(n);
-      supports.resize(n);
       boundary.resize(n);
       sources.resize(n);
+      ids.resize(n);
+      std::iota(ids.begin(), ids.end(), 0);
+      n_total = n;
       unsigned int first = n, last = 0;
       for (unsigned int I = 0; I < n; ++I)
         {
@@ -173,10 +201,8 @@ namespace ember
           positions[k]         = s.site[I];
           volumes[k]           = s.volume[I];
           spacings[k]          = s.spacing[I];
-          supports[k]          = normalized_support * s.spacing[I];
           boundary[k]          = s.at_boundary[I];
           sources[k]           = std::move(s.source[I]);
-          largest_support      = std::max(largest_support, supports[k]);
           if (owner[I] == rank)
             {
               first = std::min(first, k);
@@ -186,42 +212,228 @@ namespace ember
       owned.set_size(n);
       if (first < last)
         owned.add_range(first, last);
-      index = std::make_shared<SpatialIndex>(positions);
+    }
+
+    namespace
+    {
+      /** A shift in [-1, 1]^dim that depends on the seed and the site only, so that every partition jitters alike. */
+      template <int dim>
+      dealii::Tensor<1, dim>
+      jitter_direction(const dealii::Point<dim> &site, const unsigned int seed)
+      {
+        std::uint64_t x = 0x9E3779B97F4A7C15ull * (seed + 1);
+        for (unsigned int d = 0; d < dim; ++d)
+          x ^= static_cast<std::uint64_t>(std::llround(site[d] * 1e12)) + 0x9E3779B97F4A7C15ull + (x << 6) + (x >> 2);
+        dealii::Tensor<1, dim> shift;
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+            x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+            x ^= x >> 31;
+            shift[d] = 2.0 * static_cast<double>(x >> 11) / static_cast<double>(1ull << 53) - 1.0;
+          }
+        return shift;
+      }
+
+      /** Each rank's owned cells' bounding box grown by @p margin, gathered on every rank (empty: no cells). */
+      template <int dim>
+      std::vector<std::vector<double>>
+      reach_boxes(const dealii::Triangulation<dim> &tria, const double margin, const MPI_Comm comm)
+      {
+        std::vector<double> box;
+        for (const auto &cell : tria.active_cell_iterators())
+          if (cell->is_locally_owned())
+            for (const unsigned int v : cell->vertex_indices())
+              {
+                if (box.empty())
+                  for (unsigned int d = 0; d < 2 * dim; ++d)
+                    box.push_back(cell->vertex(v)[d % dim]);
+                for (unsigned int d = 0; d < dim; ++d)
+                  {
+                    box[d]       = std::min(box[d], cell->vertex(v)[d] - margin);
+                    box[dim + d] = std::max(box[dim + d], cell->vertex(v)[d] + margin);
+                  }
+              }
+        return dealii::Utilities::MPI::all_gather(comm, box);
+      }
+    } // namespace
+
+    template <int dim>
+    void
+    ParticleCloud<dim>::build_distributed(const Domain<dim> &domain,
+                                          const unsigned int degree,
+                                          const double       jitter,
+                                          const unsigned int seed,
+                                          const double       normalized_support)
+    {
+      // The particles are the support points of FE_Q(degree) on the
+      // distributed mesh, numbered as its degrees of freedom: each rank owns
+      // a contiguous range, those of its own cells.
+      const dealii::Triangulation<dim> &tria = domain.triangulation();
+      const MPI_Comm                    comm = domain.communicator();
+      const dealii::FE_Q<dim>           fe(degree);
+      dealii::DoFHandler<dim>           dofs(tria);
+      dofs.distribute_dofs(fe);
+      n_total = dofs.n_dofs();
+      owned   = dofs.locally_owned_dofs();
+      const dealii::IndexSet relevant = dealii::DoFTools::extract_locally_relevant_dofs(dofs);
+
+      // Volumes (the lumped mass) and spacings summed and maximized over the
+      // cells of every rank that touch a particle.
+      dealii::LinearAlgebra::distributed::Vector<double> volume(owned, relevant, comm), spacing(owned, relevant, comm);
+      std::vector<dealii::Point<dim>>                    site(owned.n_elements());
+      const dealii::QGauss<dim>                          quadrature(degree + 1);
+      const dealii::MappingQ<dim>                        mapping(1);
+      dealii::FEValues<dim> fe_values(mapping, fe, quadrature, dealii::update_values | dealii::update_JxW_values);
+      const dealii::Quadrature<dim> support_points(fe.get_unit_support_points());
+      dealii::FEValues<dim>         at_support(mapping, fe, support_points, dealii::update_quadrature_points);
+      std::vector<dealii::types::global_dof_index> indices(fe.n_dofs_per_cell());
+      double                                       largest_cell = 0;
+      for (const auto &cell : dofs.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            fe_values.reinit(cell);
+            at_support.reinit(cell);
+            cell->get_dof_indices(indices);
+            largest_cell   = std::max(largest_cell, cell->diameter());
+            const double h = cell->diameter() / (std::sqrt(double(dim)) * degree);
+            for (unsigned int i = 0; i < indices.size(); ++i)
+              {
+                const auto I = indices[i];
+                spacing(I)   = std::max(spacing(I), h);
+                for (unsigned int q = 0; q < quadrature.size(); ++q)
+                  volume(I) += fe_values.shape_value(i, q) * fe_values.JxW(q);
+                if (owned.is_element(I))
+                  site[owned.index_within_set(I)] = at_support.quadrature_point(i);
+              }
+          }
+      volume.compress(dealii::VectorOperation::add);
+      spacing.compress(dealii::VectorOperation::max);
+      const dealii::IndexSet at_boundary = dealii::DoFTools::extract_boundary_dofs(dofs);
+
+      // This rank's particles, jittered, as records: id, site, volume, spacing, boundary flag.
+      const unsigned int  record = dim + 4;
+      std::vector<double> mine;
+      mine.reserve(owned.n_elements() * record);
+      unsigned int k = 0;
+      for (const auto I : owned)
+        {
+          const bool         on_boundary = at_boundary.is_element(I);
+          dealii::Point<dim> x           = site[k++];
+          if (jitter > 0 && !on_boundary)
+            x += jitter * spacing(I) * jitter_direction(x, seed);
+          mine.push_back(static_cast<double>(I));
+          for (unsigned int d = 0; d < dim; ++d)
+            mine.push_back(x[d]);
+          mine.push_back(volume(I));
+          mine.push_back(spacing(I));
+          mine.push_back(on_boundary ? 1.0 : 0.0);
+        }
+
+      // Ghosts: the particles of other ranks whose support may reach this
+      // rank's cells, sent by their owners against every rank's box grown by
+      // the largest support (and the margin find_candidates adds to cells).
+      const double margin = normalized_support * dealii::Utilities::MPI::max(spacing.linfty_norm(), comm) +
+                            0.1 * dealii::Utilities::MPI::max(largest_cell, comm);
+      const auto                                 boxes = reach_boxes(tria, margin, comm);
+      const unsigned int                         rank  = dealii::Utilities::MPI::this_mpi_process(comm);
+      std::map<unsigned int, std::vector<double>> outgoing;
+      for (unsigned int r = 0; r < boxes.size(); ++r)
+        if (r != rank && !boxes[r].empty())
+          for (std::size_t at = 0; at < mine.size(); at += record)
+            {
+              bool inside = true;
+              for (unsigned int d = 0; d < dim; ++d)
+                inside = inside && mine[at + 1 + d] >= boxes[r][d] && mine[at + 1 + d] <= boxes[r][dim + d];
+              if (inside)
+                outgoing[r].insert(outgoing[r].end(), mine.begin() + at, mine.begin() + at + record);
+            }
+      std::vector<double> all = mine;
+      for (const auto &[from, records] : dealii::Utilities::MPI::some_to_some(comm, outgoing))
+        all.insert(all.end(), records.begin(), records.end());
+
+      // Local storage in ascending global id.
+      const std::size_t         n_local = all.size() / record;
+      std::vector<std::size_t> order(n_local);
+      std::iota(order.begin(), order.end(), 0);
+      std::sort(order.begin(), order.end(), [&](const std::size_t a, const std::size_t b) {
+        return all[a * record] < all[b * record];
+      });
+      ids.resize(n_local);
+      positions.resize(n_local);
+      volumes.resize(n_local);
+      spacings.resize(n_local);
+      boundary.resize(n_local);
+      for (std::size_t j = 0; j < n_local; ++j)
+        {
+          const double *r = &all[order[j] * record];
+          ids[j]          = static_cast<unsigned int>(r[0]);
+          for (unsigned int d = 0; d < dim; ++d)
+            positions[j][d] = r[1 + d];
+          volumes[j]  = r[dim + 1];
+          spacings[j] = r[dim + 2];
+          boundary[j] = r[dim + 3] != 0;
+        }
     }
 
     template <int dim>
     unsigned int
     ParticleCloud<dim>::size() const
     {
-      return positions.size();
+      return n_total;
+    }
+
+    template <int dim>
+    unsigned int
+    ParticleCloud<dim>::n_local() const
+    {
+      return ids.size();
+    }
+
+    template <int dim>
+    unsigned int
+    ParticleCloud<dim>::global_id(const unsigned int k) const
+    {
+      return ids[k];
+    }
+
+    template <int dim>
+    unsigned int
+    ParticleCloud<dim>::local_index(const unsigned int I) const
+    {
+      const auto at = std::lower_bound(ids.begin(), ids.end(), I);
+      if (at == ids.end() || *at != I)
+        throw RunError("CRK: particle " + std::to_string(I) +
+                       " is not among this rank's particles (owned, or within the largest support of its cells)");
+      return static_cast<unsigned int>(at - ids.begin());
     }
 
     template <int dim>
     const dealii::Point<dim> &
     ParticleCloud<dim>::position(const unsigned int i) const
     {
-      return positions[i];
+      return positions[local_index(i)];
     }
 
     template <int dim>
     double
     ParticleCloud<dim>::volume(const unsigned int i) const
     {
-      return volumes[i];
+      return volumes[local_index(i)];
     }
 
     template <int dim>
     double
     ParticleCloud<dim>::spacing(const unsigned int i) const
     {
-      return spacings[i];
+      return spacings[local_index(i)];
     }
 
     template <int dim>
     double
     ParticleCloud<dim>::support(const unsigned int i) const
     {
-      return supports[i];
+      return supports[local_index(i)];
     }
 
     template <int dim>
@@ -235,7 +447,7 @@ namespace ember
     bool
     ParticleCloud<dim>::on_boundary(const unsigned int i) const
     {
-      return boundary[i];
+      return boundary[local_index(i)];
     }
 
     template <int dim>
@@ -249,6 +461,7 @@ namespace ember
         bytes += sizeof(s) + s.capacity() * sizeof(s[0]);
       // The R-tree's leaves (an index each) and its copy of the sites.
       bytes += positions.size() * (sizeof(unsigned int) + sizeof(dealii::Point<dim>));
+      bytes += ids.capacity() * sizeof(unsigned int);
       return bytes;
     }
 
@@ -263,7 +476,7 @@ namespace ember
     const std::vector<std::pair<unsigned int, double>> &
     ParticleCloud<dim>::path_sources(const unsigned int i) const
     {
-      return sources[i];
+      return sources[local_index(i)];
     }
 
     template <int dim>
@@ -293,7 +506,7 @@ namespace ember
               largest_gap = std::max(largest_gap, gap);
             }
           if (box_support ? largest_gap < supports[i] : distance_squared < supports[i] * supports[i])
-            near.push_back(i);
+            near.push_back(ids[i]);
         }
       std::sort(near.begin(), near.end());
       return near;

@@ -1,3 +1,6 @@
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/utilities.h>
+
 #include <ember/base/build_info.h>
 #include <ember/base/scene.h>
 #include <ember/io/checkpoint.h>
@@ -142,6 +145,20 @@ namespace ember
   }
 
   void
+  RunReport::record_peak_memory()
+  {
+    // Each rank's peak resident memory (the kernel's VmHWM), for the
+    // memory-per-rank figures of scaling studies; not in results, since it
+    // is no result of the scene and differs from run to run.
+    dealii::Utilities::System::MemoryStats stats;
+    dealii::Utilities::System::get_memory_stats(stats);
+    JsonValue per_rank = JsonValue::array();
+    for (const unsigned long kilobytes : dealii::Utilities::MPI::all_gather(comm, stats.VmHWM))
+      per_rank.push_back(JsonValue(kilobytes / 1024.0));
+    record["peak_memory_per_rank_mb"] = per_rank;
+  }
+
+  void
   RunReport::write_failure(const std::exception &error, const JsonValue &results)
   {
     record["status"]    = "failed";
@@ -161,6 +178,7 @@ namespace ember
     record["status"]    = "completed";
     record["results"]   = results;
     record["wall_time"] = wall_seconds();
+    record_peak_memory();
     if (root)
       write_json_file(folder + "/summary.json", record);
   }
@@ -176,6 +194,7 @@ namespace ember
       sections[section] = seconds;
     record["timers"]  = sections;
     record["results"] = results;
+    record_peak_memory();
     if (root)
       write_json_file(folder + "/summary.json", record);
 

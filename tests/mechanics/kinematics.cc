@@ -18,6 +18,7 @@
 #include <array>
 #include <cmath>
 #include <iomanip>
+#include <sstream>
 #include <iostream>
 #include <vector>
 
@@ -79,7 +80,11 @@ namespace
   add_eigen_errors(const dealii::SymmetricTensor<2, 3> &A, EigenErrors &errors)
   {
     const SymmetricEigenpairs e     = symmetric_eigenpairs(A);
-    const double              scale = std::max(A.norm(), 1e-300);
+    // The largest entry, not |A|, whose squares underflow for entries of 1e-200.
+    double scale = 1e-300;
+    for (unsigned int i = 0; i < 3; ++i)
+      for (unsigned int j = 0; j < 3; ++j)
+        scale = std::max(scale, std::abs(A[i][j]));
     Tensor<2, 3>              R;
     for (unsigned int k = 0; k < 3; ++k)
       R += e.values[k] * dealii::outer_product(e.vectors[k], e.vectors[k]);
@@ -145,6 +150,30 @@ namespace
     add_eigen_errors(dealii::SymmetricTensor<2, 3>(), errors);
     add_eigen_errors(dealii::unit_symmetric_tensor<3>(), errors);
     check(errors.reconstruction == 0 && errors.eigenvalue == 0, "eigen-solver: 0 and I exactly");
+
+    // The stress of a point a wave has not reached is tiny (1e-307 Pa in a
+    // 300 x 300 CRK run): the invariants, cubes of the entries, underflow.
+    for (const double size : {1e-110, 1e-200, 1e-300, 1e150})
+      {
+        std::ostringstream name;
+        name << "entries of " << size;
+        check_eigen_class(name.str(), [&](unsigned int k) {
+          return std::array<double, 3>{{size * (1 + wave(k, 0)), size * (2 + wave(k, 1)), size * (-1 + wave(k, 2))}};
+        });
+      }
+    // Down to subnormal entries (4e-310, whose reciprocal overflows).
+    for (const double tau : {1e-307, 4e-310})
+      {
+        dealii::SymmetricTensor<2, 3> shear;
+        shear[0][1]       = tau;
+        const double low  = smallest_eigenvalue(shear), high = -smallest_eigenvalue(-shear);
+        const auto   pairs = symmetric_eigenpairs(shear);
+        std::ostringstream name;
+        name << "eigen-solver: a shear of " << tau << " has the eigenvalues -tau, 0, tau";
+        check(std::abs(low + tau) <= 1e-3 * tau && std::abs(high - tau) <= 1e-3 * tau &&
+                std::abs(*std::min_element(pairs.values.begin(), pairs.values.end()) + tau) <= 1e-3 * tau,
+              name.str());
+      }
   }
 } // namespace
 

@@ -49,7 +49,7 @@ main(int argc, char **argv)
     dealii::ParameterHandler prm;
     declare_all_parameters(prm);
     const auto                  domain = make_domain(prm, "hyper_cube", "0 : 1 : false");
-    const rk::ParticleCloud<2>  cloud(*domain, 1, 0.0, 1, 3.0);
+    const rk::ParticleCloud<2>  cloud(*domain, 1, 0.0, 1, 3.0, true);
     const rk::GraphDistance<2>  graph(domain->serial_triangulation(), cloud);
     const auto &                vertices = domain->serial_triangulation().get_vertices();
     double                      lowest = 10, highest = 0;
@@ -73,7 +73,7 @@ main(int argc, char **argv)
     dealii::ParameterHandler prm;
     declare_all_parameters(prm);
     const auto                 domain = make_domain(prm, "hyper_cube_slit", "-1 : 1 : false");
-    const rk::ParticleCloud<2> cloud(*domain, 1, 0.0, 1, 3.0);
+    const rk::ParticleCloud<2> cloud(*domain, 1, 0.0, 1, 3.0, true);
     const rk::GraphDistance<2> graph(domain->serial_triangulation(), cloud);
     const auto &               vertices = domain->serial_triangulation().get_vertices();
     // The slit runs from (0,-1) to the tip (0,0). Particles strictly left of

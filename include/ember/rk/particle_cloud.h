@@ -23,12 +23,20 @@ namespace ember
      * seed. Each has a volume (its share of the cell volumes, the lumped
      * FE_Q mass), a local spacing h_I and a support size a_I = c h_I.
      *
-     * Particles are numbered so that each rank owns a contiguous range: a
-     * particle belongs to the lowest rank owning a cell that contains it.
-     * Their data is kept on every rank (built from the domain's serial copy of
-     * the mesh), so that whatever the partition every rank sees every
-     * particle whose support reaches its cells, and all ranks see the same
-     * particles. Memory is O(particles) a rank.
+     * Particles are numbered so that each rank owns a contiguous range.
+     * With Euclidean windows (@p with_paths false) they are built on the
+     * distributed mesh: the particles are FE_Q(degree)'s degrees of freedom,
+     * each rank owns those deal.II gives it, and keeps besides its own only
+     * the particles of other ranks that lie within the largest support (plus
+     * a tenth of a cell) of its cells, sent by their owners; no serial mesh
+     * and no array over all particles. Conforming windows (graph distance,
+     * visibility) need in-domain paths from each particle over the whole
+     * mesh: then every rank builds all particles from the domain's serial
+     * copy of the mesh (a particle belongs to the lowest rank owning a cell
+     * that contains it), memory O(particles) a rank.
+     *
+     * Particles are addressed by global id everywhere; a rank answers for
+     * those it keeps (local_index() throws for the others).
      */
     template <int dim>
     class ParticleCloud
@@ -38,10 +46,21 @@ namespace ember
                     unsigned int       layout_degree,
                     double             jitter,
                     unsigned int       seed,
-                    double             normalized_support);
+                    double             normalized_support,
+                    bool               with_paths);
 
+      /** All particles, over the ranks. */
       unsigned int
       size() const;
+      /** The particles this rank keeps (owned and ghosts). */
+      unsigned int
+      n_local() const;
+      /** The global id of kept particle @p k (ascending in k). */
+      unsigned int
+      global_id(unsigned int k) const;
+      /** Where particle @p I is among the kept ones; RunError if this rank does not keep it. */
+      unsigned int
+      local_index(unsigned int I) const;
 
       const dealii::Point<dim> &
       position(unsigned int particle) const;
@@ -82,6 +101,20 @@ namespace ember
       path_sources(unsigned int particle) const;
 
     private:
+      /** Every rank builds all particles from the serial mesh, with their path sources. */
+      void
+      build_from_serial_mesh(const Domain<dim> &domain, unsigned int degree, double jitter, unsigned int seed);
+      /** Each rank builds its own particles on the distributed mesh and receives its ghosts. */
+      void
+      build_distributed(const Domain<dim> &domain,
+                        unsigned int       degree,
+                        double             jitter,
+                        unsigned int       seed,
+                        double             normalized_support);
+
+      unsigned int                                                 n_total = 0;
+      /** Global ids of the kept particles, ascending; the arrays below follow it. */
+      std::vector<unsigned int>                                    ids;
       std::vector<dealii::Point<dim>>                              positions;
       std::vector<double>                                          volumes;
       std::vector<double>                                          spacings;

@@ -71,6 +71,10 @@ namespace ember
     write_study_completion(const JsonValue &results);
 
   private:
+    /** peak_memory_per_rank_mb: every rank's peak resident memory (collective). */
+    void
+    record_peak_memory();
+
     const Scene &                               scene;
     const RunOptions &                          options;
     unsigned int                                dim;

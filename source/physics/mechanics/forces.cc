@@ -157,7 +157,10 @@ namespace ember
         s.P[q] = response.first_piola_kirchhoff;
         if (!std::isfinite(s.P[q].norm()) || !(response.wave_speed > 0) || !std::isfinite(response.wave_speed))
           {
-            totals.failure = "the stress or wave speed is not finite at the point " + point_to_string(data.points[q]);
+            std::ostringstream what;
+            what << "the stress or wave speed is not finite at the point " << point_to_string(data.points[q])
+                 << " (F = " << s.F_material[q] << ", wave speed " << response.wave_speed << ")";
+            totals.failure = what.str();
             return false;
           }
         s.point_wave_speed[q]        = response.wave_speed;
