@@ -14,9 +14,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <cstdint>
 #include <map>
+#include <numeric>
 #include <random>
 
 namespace ember
@@ -312,7 +312,6 @@ namespace ember
       const dealii::IndexSet at_boundary = dealii::DoFTools::extract_boundary_dofs(dofs);
 
       // This rank's particles, jittered, as records: id, site, volume, spacing, boundary flag.
-      const unsigned int  record = dim + 4;
       std::vector<double> mine;
       mine.reserve(owned.n_elements() * record);
       unsigned int k = 0;
@@ -331,10 +330,21 @@ namespace ember
         }
 
       // Ghosts: the particles of other ranks whose support may reach this
-      // rank's cells, sent by their owners against every rank's box grown by
-      // the largest support (and the margin find_candidates adds to cells).
+      // rank's cells (and the margin find_candidates adds to cells).
       const double margin = normalized_support * dealii::Utilities::MPI::max(spacing.linfty_norm(), comm) +
                             0.1 * dealii::Utilities::MPI::max(largest_cell, comm);
+      store_records(with_ghosts(tria, std::move(mine), margin, comm));
+    }
+
+    template <int dim>
+    std::vector<double>
+    ParticleCloud<dim>::with_ghosts(const dealii::Triangulation<dim> &tria,
+                                    std::vector<double>               mine,
+                                    const double                      margin,
+                                    const MPI_Comm                    comm)
+    {
+      // Each owner sends a particle to every rank whose owned cells' box,
+      // grown by @p margin, contains it.
       const auto                                 boxes = reach_boxes(tria, margin, comm);
       const unsigned int                         rank  = dealii::Utilities::MPI::this_mpi_process(comm);
       std::map<unsigned int, std::vector<double>> outgoing;
@@ -348,10 +358,16 @@ namespace ember
               if (inside)
                 outgoing[r].insert(outgoing[r].end(), mine.begin() + at, mine.begin() + at + record);
             }
-      std::vector<double> all = mine;
+      std::vector<double> all = std::move(mine);
       for (const auto &[from, records] : dealii::Utilities::MPI::some_to_some(comm, outgoing))
         all.insert(all.end(), records.begin(), records.end());
+      return all;
+    }
 
+    template <int dim>
+    void
+    ParticleCloud<dim>::store_records(const std::vector<double> &all)
+    {
       // Local storage in ascending global id.
       const std::size_t         n_local = all.size() / record;
       std::vector<std::size_t> order(n_local);

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <deal.II/base/bounding_box.h>
+#include <deal.II/base/mpi.h>
 #include <deal.II/base/index_set.h>
 #include <deal.II/base/point.h>
 #include <deal.II/grid/tria.h>
@@ -111,6 +112,15 @@ namespace ember
                         double             jitter,
                         unsigned int       seed,
                         double             normalized_support);
+
+      /** A particle as the ranks exchange it: id, site, volume, spacing, boundary flag. */
+      static constexpr unsigned int record = dim + 4;
+      /** @p mine and the records other ranks send: those within @p margin of this rank's owned cells. */
+      std::vector<double>
+      with_ghosts(const dealii::Triangulation<dim> &tria, std::vector<double> mine, double margin, MPI_Comm comm);
+      /** Keeps the particles of @p records, in ascending id. */
+      void
+      store_records(const std::vector<double> &records);
 
       unsigned int                                                 n_total = 0;
       /** Global ids of the kept particles, ascending; the arrays below follow it. */
