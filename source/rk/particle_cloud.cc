@@ -9,12 +9,12 @@
 #include <deal.II/numerics/rtree.h>
 
 #include <ember/base/input_error.h>
+#include <ember/base/site_hash.h>
 #include <ember/geometry/domain.h>
 #include <ember/rk/particle_cloud.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 #include <map>
 #include <numeric>
 #include <random>
@@ -221,17 +221,10 @@ namespace ember
       dealii::Tensor<1, dim>
       jitter_direction(const dealii::Point<dim> &site, const unsigned int seed)
       {
-        std::uint64_t x = 0x9E3779B97F4A7C15ull * (seed + 1);
-        for (unsigned int d = 0; d < dim; ++d)
-          x ^= static_cast<std::uint64_t>(std::llround(site[d] * 1e12)) + 0x9E3779B97F4A7C15ull + (x << 6) + (x >> 2);
+        SiteHash               hash(site, seed);
         dealii::Tensor<1, dim> shift;
         for (unsigned int d = 0; d < dim; ++d)
-          {
-            x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-            x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-            x ^= x >> 31;
-            shift[d] = 2.0 * static_cast<double>(x >> 11) / static_cast<double>(1ull << 53) - 1.0;
-          }
+          shift[d] = hash.next();
         return shift;
       }
 

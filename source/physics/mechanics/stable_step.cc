@@ -8,15 +8,15 @@
 #include <deal.II/base/mpi.h>
 
 #include <ember/base/input_error.h>
+#include <ember/base/site_hash.h>
 #include <ember/geometry/domain.h>
 #include <ember/physics/mechanics/mechanics.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
-#include <utility>
 #include <limits>
 #include <string>
+#include <utility>
 
 namespace ember
 {
@@ -36,16 +36,7 @@ namespace ember
       double
       value(const dealii::Point<dim> &p, const unsigned int = 0) const override
       {
-        std::uint64_t x = 0x9E3779B97F4A7C15ull * (component + 1);
-        for (unsigned int d = 0; d < dim; ++d)
-          {
-            // The coordinate rounded to 1e-12 of a metre, so that round-off cannot tell two partitions apart.
-            x ^= static_cast<std::uint64_t>(std::llround(p[d] * 1e12)) + 0x9E3779B97F4A7C15ull + (x << 6) + (x >> 2);
-            x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-            x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-            x ^= x >> 31;
-          }
-        return 2.0 * static_cast<double>(x >> 11) / static_cast<double>(1ull << 53) - 1.0;
+        return SiteHash(p, component).next();
       }
 
     private:
