@@ -152,6 +152,9 @@ namespace ember
   void
   CRKBasis<dim>::build_distances()
   {
+    // Euclidean windows need no in-domain distances, and no serial mesh.
+    if (distance_type == "euclidean")
+      return;
     const auto &serial = domain.serial_triangulation();
     if (distance_type == "graph")
       graph = std::make_unique<rk::GraphDistance<dim>>(serial, *cloud);
@@ -187,10 +190,13 @@ namespace ember
     for (const auto &cell : tria.active_cell_iterators())
       if (cell->is_locally_owned())
         {
-          const unsigned int c    = cell->active_cell_index();
-          const auto         twin = domain.serial_twin(cell);
-          for (const unsigned int v : cell->vertex_indices())
-            serial_vertices[c].push_back(twin->vertex_index(v));
+          const unsigned int c = cell->active_cell_index();
+          if (graph)
+            {
+              const auto twin = domain.serial_twin(cell);
+              for (const unsigned int v : cell->vertex_indices())
+                serial_vertices[c].push_back(twin->vertex_index(v));
+            }
 
           // Curved cells may bulge past their vertices' box: grow it a little.
           auto corners = cell->bounding_box().get_boundary_points();

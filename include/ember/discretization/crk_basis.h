@@ -134,7 +134,7 @@ namespace ember
     /** ... boundary faces near it (visibility). */
     std::vector<std::vector<unsigned int>> blocking_faces;
 
-    /** VCI coefficients: eta(I)[k * dim + j]. */
+    /** VCI coefficients of the particles this rank keeps, by their place in the cloud (ParticleCloud::local_index): eta[k * dim + j]. */
     std::vector<std::vector<double>> eta;
     unsigned int                     n_vci_monomials = 0;
 
