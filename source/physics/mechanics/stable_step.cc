@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <string>
 #include <utility>
@@ -131,7 +132,16 @@ namespace ember
           const ShapeData<dim> &data = cell_shape(cell);
           if (!cell_kinematics(cell, data, s, totals))
             break;
-          probe_material(cell, data, s);
+          try
+            {
+              probe_material(cell, data, s);
+            }
+          catch (const std::exception &e)
+            {
+              // Every rank must reach the check below, or one would wait forever.
+              totals.failure = e.what();
+              break;
+            }
           add_internal_force(cell, data, s);
           if (hourglass)
             hourglass->add_forces(cell->active_cell_index(), s.u, s.f);
