@@ -388,6 +388,46 @@ namespace ember
       }
   }
 
+  namespace
+  {
+    /**
+     * eta of every particle in @p relevant, by its place in the cloud, from
+     * the summed blocks of @p sums (m * m entries of A, then m * dim of R, a
+     * particle): eta_I = A_I^-1 R_I.
+     */
+    template <int dim>
+    std::vector<std::vector<double>>
+    vci_coefficients(const dealii::LinearAlgebra::distributed::Vector<double> &sums,
+                     const dealii::IndexSet &                                  relevant,
+                     const rk::ParticleCloud<dim> &                            cloud,
+                     const unsigned int                                        m)
+    {
+      const unsigned int               block = m * m + m * dim;
+      std::vector<std::vector<double>> eta(cloud.n_local(), std::vector<double>(m * dim, 0.0));
+      dealii::FullMatrix<double>       a(m, m), inverse(m, m);
+      for (const auto I : relevant)
+        {
+          const auto first = static_cast<dealii::types::global_dof_index>(I) * block;
+          if (sums(first) == 0)
+            continue; // no quadrature point of any cell sees this particle
+          for (unsigned int l = 0; l < m; ++l)
+            for (unsigned int k = 0; k < m; ++k)
+              a(l, k) = sums(first + l * m + k);
+          inverse.invert(a);
+          auto &e = eta[cloud.local_index(I)];
+          for (unsigned int k = 0; k < m; ++k)
+            for (unsigned int j = 0; j < dim; ++j)
+              {
+                double v = 0;
+                for (unsigned int l = 0; l < m; ++l)
+                  v += inverse(k, l) * sums(first + m * m + l * dim + j);
+                e[k * dim + j] = v;
+              }
+        }
+      return eta;
+    }
+  } // namespace
+
   template <int dim>
   void
   CRKBasis<dim>::compute_vci_corrections()
@@ -478,27 +518,7 @@ namespace ember
     sums.compress(dealii::VectorOperation::add);
     sums.update_ghost_values();
 
-    // eta of every particle this rank's cells reach, by its place in the cloud.
-    eta.assign(cloud->n_local(), std::vector<double>(m * dim, 0.0));
-    dealii::FullMatrix<double> a(m, m), inverse(m, m);
-    for (const auto I : relevant)
-      {
-        if (A(I, 0, 0) == 0)
-          continue; // no quadrature point of any cell sees this particle
-        for (unsigned int l = 0; l < m; ++l)
-          for (unsigned int k = 0; k < m; ++k)
-            a(l, k) = A(I, l, k);
-        inverse.invert(a);
-        auto &e = eta[cloud->local_index(I)];
-        for (unsigned int k = 0; k < m; ++k)
-          for (unsigned int j = 0; j < dim; ++j)
-            {
-              double v = 0;
-              for (unsigned int l = 0; l < m; ++l)
-                v += inverse(k, l) * R(I, l, j);
-              e[k * dim + j] = v;
-            }
-      }
+    eta = vci_coefficients(sums, relevant, *cloud, m);
   }
 
   template <int dim>
