@@ -46,6 +46,59 @@ namespace ember
         std::vector<bool>                                         at_boundary;
       };
 
+      /**
+       * What a cell gives the particles at the support points of FE_Q(degree)
+       * on it: their sites, their shares of its volume (the lumped mass) and
+       * the spacing the cell implies, diameter / (sqrt(dim) degree).
+       */
+      template <int dim>
+      class CellSites
+      {
+      public:
+        CellSites(const dealii::FE_Q<dim> &fe, const unsigned int degree)
+          : indices(fe.n_dofs_per_cell())
+          , volume(fe.n_dofs_per_cell())
+          , degree(degree)
+          , quadrature(degree + 1)
+          , support_points(fe.get_unit_support_points())
+          , fe_values(mapping, fe, quadrature, dealii::update_values | dealii::update_JxW_values)
+          , at_support(mapping, fe, support_points, dealii::update_quadrature_points)
+        {}
+
+        void
+        reinit(const typename dealii::DoFHandler<dim>::active_cell_iterator &cell)
+        {
+          fe_values.reinit(cell);
+          at_support.reinit(cell);
+          cell->get_dof_indices(indices);
+          spacing = cell->diameter() / (std::sqrt(double(dim)) * degree);
+          for (unsigned int i = 0; i < indices.size(); ++i)
+            {
+              volume[i] = 0;
+              for (unsigned int q = 0; q < quadrature.size(); ++q)
+                volume[i] += fe_values.shape_value(i, q) * fe_values.JxW(q);
+            }
+        }
+
+        const dealii::Point<dim> &
+        site(const unsigned int i) const
+        {
+          return at_support.quadrature_point(i);
+        }
+
+        std::vector<dealii::types::global_dof_index> indices; ///< the particles' (degrees of freedom's) ids
+        std::vector<double>                          volume;  ///< each one's share of the cell's volume
+        double                                       spacing = 0;
+
+      private:
+        unsigned int                  degree;
+        const dealii::MappingQ<dim>   mapping{1};
+        const dealii::QGauss<dim>     quadrature;
+        const dealii::Quadrature<dim> support_points;
+        dealii::FEValues<dim>         fe_values;
+        dealii::FEValues<dim>         at_support;
+      };
+
       /** The support points of FE_Q(degree) on every cell, with what a particle there needs. */
       template <int dim>
       SerialSites<dim>
@@ -57,25 +110,16 @@ namespace ember
         s.volume.assign(n, 0.0);
         s.spacing.assign(n, 0.0);
         s.source.resize(n);
-        const dealii::QGauss<dim>     quadrature(degree + 1);
-        const dealii::MappingQ<dim>   mapping(1);
-        dealii::FEValues<dim>         fe_values(mapping, fe, quadrature, dealii::update_values | dealii::update_JxW_values);
-        const dealii::Quadrature<dim> support_points(fe.get_unit_support_points());
-        dealii::FEValues<dim>         at_support(mapping, fe, support_points, dealii::update_quadrature_points);
-        std::vector<dealii::types::global_dof_index> indices(fe.n_dofs_per_cell());
+        CellSites<dim> sites(fe, degree);
         for (const auto &cell : dofs.active_cell_iterators())
           {
-            fe_values.reinit(cell);
-            at_support.reinit(cell);
-            cell->get_dof_indices(indices);
-            const double h = cell->diameter() / (std::sqrt(double(dim)) * degree);
-            for (unsigned int i = 0; i < indices.size(); ++i)
+            sites.reinit(cell);
+            for (unsigned int i = 0; i < sites.indices.size(); ++i)
               {
-                const auto I = indices[i];
-                s.site[I]    = at_support.quadrature_point(i);
-                s.spacing[I] = std::max(s.spacing[I], h);
-                for (unsigned int q = 0; q < quadrature.size(); ++q)
-                  s.volume[I] += fe_values.shape_value(i, q) * fe_values.JxW(q);
+                const auto I = sites.indices[i];
+                s.site[I]    = sites.site(i);
+                s.spacing[I] = std::max(s.spacing[I], sites.spacing);
+                s.volume[I] += sites.volume[i];
                 for (const unsigned int v : cell->vertex_indices())
                   s.source[I].emplace_back(cell->vertex_index(v), cell->vertex(v).distance(s.site[I]));
               }
@@ -275,29 +319,20 @@ namespace ember
       // cells of every rank that touch a particle.
       dealii::LinearAlgebra::distributed::Vector<double> volume(owned, relevant, comm), spacing(owned, relevant, comm);
       std::vector<dealii::Point<dim>>                    site(owned.n_elements());
-      const dealii::QGauss<dim>                          quadrature(degree + 1);
-      const dealii::MappingQ<dim>                        mapping(1);
-      dealii::FEValues<dim> fe_values(mapping, fe, quadrature, dealii::update_values | dealii::update_JxW_values);
-      const dealii::Quadrature<dim> support_points(fe.get_unit_support_points());
-      dealii::FEValues<dim>         at_support(mapping, fe, support_points, dealii::update_quadrature_points);
-      std::vector<dealii::types::global_dof_index> indices(fe.n_dofs_per_cell());
-      double                                       largest_cell = 0;
+      CellSites<dim>                                     sites(fe, degree);
+      double                                             largest_cell = 0;
       for (const auto &cell : dofs.active_cell_iterators())
         if (cell->is_locally_owned())
           {
-            fe_values.reinit(cell);
-            at_support.reinit(cell);
-            cell->get_dof_indices(indices);
-            largest_cell   = std::max(largest_cell, cell->diameter());
-            const double h = cell->diameter() / (std::sqrt(double(dim)) * degree);
-            for (unsigned int i = 0; i < indices.size(); ++i)
+            sites.reinit(cell);
+            largest_cell = std::max(largest_cell, cell->diameter());
+            for (unsigned int i = 0; i < sites.indices.size(); ++i)
               {
-                const auto I = indices[i];
-                spacing(I)   = std::max(spacing(I), h);
-                for (unsigned int q = 0; q < quadrature.size(); ++q)
-                  volume(I) += fe_values.shape_value(i, q) * fe_values.JxW(q);
+                const auto I = sites.indices[i];
+                spacing(I)   = std::max(spacing(I), sites.spacing);
+                volume(I) += sites.volume[i];
                 if (owned.is_element(I))
-                  site[owned.index_within_set(I)] = at_support.quadrature_point(i);
+                  site[owned.index_within_set(I)] = sites.site(i);
               }
           }
       volume.compress(dealii::VectorOperation::add);

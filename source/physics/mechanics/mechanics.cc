@@ -28,15 +28,11 @@ namespace ember
   {
     const char *component_names[] = {"x", "y", "z"};
 
+    /** How the critical sub-step is found (stable_step.cc). */
     void
-    declare_scheme_parameters(dealii::ParameterHandler &prm)
+    declare_stable_step_parameters(dealii::ParameterHandler &prm)
     {
       using namespace dealii::Patterns;
-      prm.declare_entry("CFL safety factor",
-                        "0.5",
-                        Double(0, 1),
-                        "Sub-step = factor * the critical sub-step (see Stable step estimate); in "
-                        "(0, 1], since central differences are unstable beyond the critical step.");
       prm.declare_entry("Stable step estimate",
                         "eigenvalue",
                         Selection("spacing|eigenvalue"),
@@ -53,6 +49,17 @@ namespace ember
                         "With Stable step estimate = eigenvalue: estimate again every this many "
                         "sub-steps as the body deforms (an estimate costs about 2 force "
                         "evaluations an iteration, at most 50 iterations); 0: only at the start.");
+    }
+
+    void
+    declare_scheme_parameters(dealii::ParameterHandler &prm)
+    {
+      using namespace dealii::Patterns;
+      prm.declare_entry("CFL safety factor",
+                        "0.5",
+                        Double(0, 1),
+                        "Sub-step = factor * the critical sub-step (see Stable step estimate); in "
+                        "(0, 1], since central differences are unstable beyond the critical step.");
       prm.declare_entry("Penalty factor",
                         "10",
                         ember::Patterns::Positive(),
@@ -220,6 +227,7 @@ namespace ember
   {
     prm.enter_subsection("Mechanics");
     declare_scheme_parameters(prm);
+    declare_stable_step_parameters(prm);
     declare_boundary_parameters(prm);
     prm.leave_subsection();
   }

@@ -24,27 +24,6 @@ namespace ember
   namespace
   {
     /**
-     * A start vector entry in [-1, 1] that depends on the position only (and
-     * the component), so that every partition and numbering starts alike.
-     */
-    template <int dim>
-    class StartVector : public dealii::Function<dim>
-    {
-    public:
-      explicit StartVector(const unsigned int component)
-        : component(component)
-      {}
-      double
-      value(const dealii::Point<dim> &p, const unsigned int = 0) const override
-      {
-        return SiteHash(p, component).next();
-      }
-
-    private:
-      unsigned int component;
-    };
-
-    /**
      * The largest eigenvalue of the symmetric tridiagonal matrix with
      * diagonal @p alpha and off-diagonal beta[0 .. n-2] (bisection on Sturm
      * counts), and the last component of its unit eigenvector (the
@@ -170,16 +149,11 @@ namespace ember
 
   template <int dim>
   void
-  Mechanics<dim>::apply_scaled_stiffness(std::array<std::vector<double>, dim> &y)
+  Mechanics<dim>::apply_scaled_stiffness(std::array<std::vector<double>, dim> &y, const double h)
   {
     // y <- M^-1/2 K M^-1/2 y, K y = -(f(u + eps x) - f(u - eps x)) / (2 eps):
-    // the perturbation is a strain of about 1e-7, far inside any yield
-    // surface's elastic range yet far above round-off.
-    double h = std::numeric_limits<double>::max();
-    for (const auto &cell : context.domain.triangulation().active_cell_iterators())
-      if (cell->is_locally_owned())
-        h = std::min(h, cell_size[cell->active_cell_index()]);
-    h = dealii::Utilities::MPI::min(h, context.domain.communicator());
+    // the perturbation is a strain of about 1e-7 of the smallest cell @p h,
+    // far inside any yield surface's elastic range yet far above round-off.
     std::array<std::vector<double>, dim> x = y;
     double                               largest = 0;
     for (unsigned int c = 0; c < dim; ++c)
@@ -232,7 +206,11 @@ namespace ember
     std::array<std::vector<double>, dim> q, q_previous;
     for (unsigned int c = 0; c < dim; ++c)
       {
-        basis().interpolate(StartVector<dim>(c), owned_work_vector[c]);
+        // A start vector that depends on the positions only, so that every
+        // partition and numbering starts alike.
+        basis().interpolate(dealii::ScalarFunctionFromFunctionObject<dim>(
+                              [c](const dealii::Point<dim> &p) { return SiteHash(p, c).next(); }),
+                            owned_work_vector[c]);
         q[c].resize(owned_indices.size());
         owned_work_vector[c].extract_subvector_to(owned_indices, q[c]);
         q_previous[c].assign(owned_indices.size(), 0.0);
@@ -240,6 +218,12 @@ namespace ember
     for (const HeldUnknown &h : held)
       q[h.component][h.k] = 0;
     scale(q, 1.0 / std::sqrt(dot(q, q)));
+
+    double smallest_cell = std::numeric_limits<double>::max();
+    for (const auto &cell : context.domain.triangulation().active_cell_iterators())
+      if (cell->is_locally_owned())
+        smallest_cell = std::min(smallest_cell, cell_size[cell->active_cell_index()]);
+    smallest_cell = dealii::Utilities::MPI::min(smallest_cell, comm);
 
     // Lanczos on the symmetric M^-1/2 K M^-1/2: the largest Ritz value of
     // the tridiagonal T converges to omega_max^2 far faster than power
@@ -251,7 +235,7 @@ namespace ember
     for (eigenvalue_iterations = 0; eigenvalue_iterations < max_eigenvalue_iterations;)
       {
         std::array<std::vector<double>, dim> w = q;
-        apply_scaled_stiffness(w);
+        apply_scaled_stiffness(w, smallest_cell);
         ++eigenvalue_iterations;
         alpha.push_back(dot(w, q));
         for (unsigned int c = 0; c < dim; ++c)
@@ -296,7 +280,7 @@ namespace ember
   template void   Mechanics<dim>::probe_material(const cell_iterator &, const ShapeData<dim> &, CellState &) \
     const;                                                                                                \
   template void   Mechanics<dim>::probe_forces(std::array<std::vector<double>, dim> &);                   \
-  template void   Mechanics<dim>::apply_scaled_stiffness(std::array<std::vector<double>, dim> &);         \
+  template void   Mechanics<dim>::apply_scaled_stiffness(std::array<std::vector<double>, dim> &, double); \
   template double Mechanics<dim>::largest_frequency();                                                    \
   template void   Mechanics<dim>::calibrate_stable_step(double);
   EMBER_INSTANTIATE(2)

@@ -383,9 +383,9 @@ namespace ember
     /** The force (internal and boundary) at the current displacement, nothing committed. */
     void
     probe_forces(std::array<std::vector<double>, dim> &force);
-    /** y <- M^-1/2 K M^-1/2 y with K the current stiffness, by central differences of probe forces. */
+    /** y <- M^-1/2 K M^-1/2 y with K the current stiffness, by central differences of probe forces (@p h the smallest cell). */
     void
-    apply_scaled_stiffness(std::array<std::vector<double>, dim> &y);
+    apply_scaled_stiffness(std::array<std::vector<double>, dim> &y, double h);
     /** omega_max = sqrt(largest eigenvalue of M^-1 K) by Lanczos iterations. */
     double
     largest_frequency();
