@@ -325,23 +325,18 @@ namespace ember
 
   template <int dim>
   typename Mechanics<dim>::MeanTestShapes
-  Mechanics<dim>::mean_test_shapes(const cell_iterator &  cell,
-                                   const ShapeData<dim> &data,
-                                   const CellState &     s,
-                                   const double          volume) const
+  Mechanics<dim>::mean_test_shapes(const cell_iterator &cell, const double volume) const
   {
-    MeanTestShapes mean;
-    const auto &   faces = forced_faces[cell->active_cell_index()];
-    if (std::none_of(faces.begin(), faces.end(), [](const ForcedFace &f) { return f.penalized; }))
-      return mean;
+    MeanTestShapes            mean;
+    const ShapeData<dim> &    data         = cell_shape(cell);
     const PointSupports<dim> &supports     = point_supports[cell->active_cell_index()];
     const bool                axisymmetric = geometry == MechanicsGeometry::axisymmetric;
-    mean.gradient.assign(s.u.size(), dealii::Tensor<1, dim>());
-    mean.hoop.assign(axisymmetric ? s.u.size() : 0, 0.0);
-    for (unsigned int q = 0; q < s.W.size(); ++q)
+    mean.gradient.assign(data.n_dofs(), dealii::Tensor<1, dim>());
+    mean.hoop.assign(axisymmetric ? data.n_dofs() : 0, 0.0);
+    for (unsigned int q = 0; q < data.n_points(); ++q)
       {
         const auto   at     = supports.at_point(q);
-        const double weight = s.W[q] / volume;
+        const double weight = data.JxW[q] / volume;
         for (unsigned int k = 0; k < at.size; ++k)
           mean.gradient[at.local[k]] += weight * at.test_gradient[k];
         if (axisymmetric)
@@ -349,6 +344,29 @@ namespace ember
             mean.hoop[at.local[k]] += weight * at.value[k] / data.points[q][0];
       }
     return mean;
+  }
+
+  template <int dim>
+  void
+  Mechanics<dim>::prepare_nitsche_cells()
+  {
+    // The means and the penalty depend on the reference cell only (total
+    // Lagrangian): once, not at every sub-step.
+    nitsche_cells.assign(context.domain.triangulation().n_active_cells(), NitscheCell());
+    for (const auto &cell : context.domain.triangulation().active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          const auto &faces = forced_faces[cell->active_cell_index()];
+          if (std::none_of(faces.begin(), faces.end(), [](const ForcedFace &f) { return f.penalized; }))
+            continue;
+          const ShapeData<dim> &data   = cell_shape(cell);
+          double                volume = 0;
+          for (unsigned int q = 0; q < data.n_points(); ++q)
+            volume += data.JxW[q];
+          NitscheCell &nitsche = nitsche_cells[cell->active_cell_index()];
+          nitsche.mean         = mean_test_shapes(cell, volume);
+          nitsche.kappa        = nitsche_stiffness(cell, cell_size[cell->active_cell_index()], volume);
+        }
   }
 
   template <int dim>
@@ -404,8 +422,7 @@ namespace ember
         volume += s.W[q];
       }
     P_mean /= volume;
-    const MeanTestShapes mean_shapes     = mean_test_shapes(cell, data, s, volume);
-    const double         kappa_boundary = nitsche_stiffness(cell, s.h, volume);
+    const NitscheCell &nitsche = nitsche_cells[cell->active_cell_index()];
 
     for (const ForcedFace &forced : forced_faces[cell->active_cell_index()])
       {
@@ -457,8 +474,8 @@ namespace ember
                   }
                 // On the axis the Nitsche terms vanish with 2 pi R: a plain
                 // penalty holds u_r = 0 there.
-                t_penalty -= (on_axis(X, s.h) ? kappa : kappa_boundary) * error;
-                add_adjoint_consistency(error, N, ds, mean_shapes, s.f_boundary);
+                t_penalty -= (on_axis(X, s.h) ? kappa : nitsche.kappa) * error;
+                add_adjoint_consistency(error, N, ds, nitsche.mean, s.f_boundary);
               }
             const dealii::Tensor<1, dim> measured = t * ds + t_penalty * ds_penalty;
             for (unsigned int a = 0; a < face_data.n_dofs(); ++a)
@@ -572,6 +589,7 @@ namespace ember
   template void Mechanics<dim>::scatter(const cell_iterator &, const std::vector<dealii::Tensor<1, dim>> &,    \
                                         std::array<std::vector<double>, dim> &) const;                         \
   template void Mechanics<dim>::finish_forces(double, const ForceTotals &);                                  \
+  template void Mechanics<dim>::prepare_nitsche_cells();                                                      \
   template double Mechanics<dim>::sub_step_from(double) const;
 
   EMBER_INSTANTIATE_FORCES(2)

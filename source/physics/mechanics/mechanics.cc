@@ -73,7 +73,7 @@ namespace ember
                         "counterpart and a penalty kappa = factor * rho0 c0^2 |G| / V on each cell, "
                         "|G| its constrained boundary and V its volume. Above 1 the operator is "
                         "positive definite at rest (doc/mechanics.md), so the factor must exceed 1; "
-                        "at finite strain it needs a margin (FE with F-bar at 10% strain went "
+                        "at finite strain it needs a margin (FE with F-bar at 20% stretch went "
                         "unstable at 2). Larger values hold the boundary closer and shorten the "
                         "stable sub-step.");
       prm.declare_entry("Hourglass stiffness",
@@ -416,6 +416,7 @@ namespace ember
     setup_hourglass_control();
     allocate_penalty_faces();
     find_forced_faces();
+    prepare_nitsche_cells();
     assemble_lumped_mass();
     if (strong_boundaries)
       find_held_unknowns();
@@ -700,10 +701,7 @@ namespace ember
     step_calibration    = 0;
     compute_forces(start_time, 0.0);
     if (eigenvalue_step)
-      {
-        calibrate_stable_step(last_spacing_bound);
-        stable_step = sub_step_from(last_spacing_bound);
-      }
+      calibrate_stable_step(last_spacing_bound);
     initial_stable_step  = stable_step;
     energy.kinetic       = kinetic_energy();
     energy.initial_total = energy.kinetic + energy.stored;
@@ -833,10 +831,7 @@ namespace ember
       {
         const double       remaining = end - time_now;
         if (eigenvalue_step && eigenvalue_refresh_interval > 0 && substeps_since_estimate >= eigenvalue_refresh_interval)
-          {
-            calibrate_stable_step(last_spacing_bound);
-            stable_step = sub_step_from(last_spacing_bound);
-          }
+          calibrate_stable_step(last_spacing_bound);
         const unsigned int n         = static_cast<unsigned int>(std::ceil(remaining / stable_step - 1e-9));
         substep(remaining / std::max(n, 1u));
       }

@@ -274,6 +274,7 @@ namespace ember
     step_calibration   = step_calibration > 0 ? std::min(step_calibration, ratio) : ratio;
     ++n_eigenvalue_estimates;
     substeps_since_estimate = 0;
+    stable_step             = sub_step_from(spacing_bound);
   }
 
 #define EMBER_INSTANTIATE(dim)                                                                            \

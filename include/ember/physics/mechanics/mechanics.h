@@ -137,6 +137,19 @@ namespace ember
       std::vector<unsigned int> cell_local;
     };
 
+    /** Cell means of each unknown's test gradient (and of N / r, axisymmetric), for the Nitsche term. */
+    struct MeanTestShapes
+    {
+      std::vector<dealii::Tensor<1, dim>> gradient;
+      std::vector<double>                 hoop;
+    };
+    /** What the Nitsche terms of a cell with a penalized face need, fixed by the reference cell. */
+    struct NitscheCell
+    {
+      MeanTestShapes mean;
+      double         kappa = 0;
+    };
+
     /** What a force evaluation adds up over the cells. */
     struct ForceTotals
     {
@@ -242,6 +255,8 @@ namespace ember
     std::vector<PointSupports<dim>> point_supports;
     /** The boundary faces with a force term, by active cell index. */
     std::vector<std::vector<ForcedFace>> forced_faces;
+    /** By active cell index: the Nitsche terms' means and penalty (empty for cells without a penalized face). */
+    std::vector<NitscheCell> nitsche_cells;
     /** Where the force loop's time goes (Mechanics/Profile force loop); mutable: a diagnostic, timed in const parts too. */
     mutable ForceProfile profile;
 
@@ -389,19 +404,13 @@ namespace ember
     /** omega_max = sqrt(largest eigenvalue of M^-1 K) by Lanczos iterations. */
     double
     largest_frequency();
-    /** Sets step_calibration from a new estimate at the state whose spacing bound is @p spacing_bound. */
+    /** Sets step_calibration, and stable_step, from a new estimate at the state whose spacing bound is @p spacing_bound. */
     void
     calibrate_stable_step(double spacing_bound);
     /** The sub-step from the spacing bound: calibrated by the eigenvalue estimate, or the penalty-shrunk bound. */
     double
     sub_step_from(double spacing_bound) const;
 
-    /** Cell means of each unknown's test gradient (and of N / r, axisymmetric), for the Nitsche term. */
-    struct MeanTestShapes
-    {
-      std::vector<dealii::Tensor<1, dim>> gradient;
-      std::vector<double>                 hoop;
-    };
     /** Whether reference point @p X of an axisymmetric body is on the axis (within a quarter cell). */
     bool
     on_axis(const dealii::Point<dim> &X, double h) const;
@@ -411,9 +420,12 @@ namespace ember
     /** kappa of the Nitsche boundary terms of @p cell: the Nitsche factor times the cell's coercivity bound. */
     double
     nitsche_stiffness(const cell_iterator &cell, double h, double volume) const;
-    /** The means, if a face of @p cell is penalized; empty otherwise. */
+    /** The means over @p cell (of reference volume @p volume). */
     MeanTestShapes
-    mean_test_shapes(const cell_iterator &cell, const ShapeData<dim> &data, const CellState &s, double volume) const;
+    mean_test_shapes(const cell_iterator &cell, double volume) const;
+    /** nitsche_cells, for every owned cell with a penalized face. */
+    void
+    prepare_nitsche_cells();
     /** Nitsche's symmetric term of one boundary point with displacement error @p error, added to @p force. */
     void
     add_adjoint_consistency(const dealii::Tensor<1, dim> &       error,
