@@ -129,10 +129,14 @@ namespace ember
     if (!needed)
       return;
     discretization->build();
-    // Explicit dynamics evaluates every cell at every sub-step: then every
-    // physics shares the kept shape data.
+    // Explicit dynamics evaluates every cell at every sub-step, transient heat
+    // at every step: then every physics shares shape data computed once here.
     if (std::any_of(physics.begin(), physics.end(), [](const auto &p) { return p->keeps_shapes(); }))
-      discretization->shapes().keep_shapes();
+      {
+        dealii::TimerOutput::Scope scope(timer, "basis: shape data");
+        discretization->shapes().keep_shapes();
+        discretization->shapes().compute_all(mesh->triangulation());
+      }
     log << "Discretization: " << discretization->basis().description() << std::endl;
   }
 
@@ -366,6 +370,25 @@ namespace ember
   }
 
   template <int dim>
+  JsonValue
+  Simulation<dim>::shape_data_statistics() const
+  {
+    if (!discretization->is_built())
+      return JsonValue();
+    const ShapeCache<dim> &cache = discretization->shapes();
+    const MPI_Comm         comm  = mesh->communicator();
+    JsonValue              statistics = JsonValue::object();
+    statistics["kept"]               = cache.keeps_shapes();
+    JsonValue per_rank               = JsonValue::array();
+    for (const double bytes : dealii::Utilities::MPI::all_gather(comm, static_cast<double>(cache.memory_consumption())))
+      per_rank.push_back(JsonValue(bytes / (1024.0 * 1024.0)));
+    statistics["megabytes_per_rank"] = per_rank;
+    statistics["evaluations"] =
+      JsonValue(static_cast<double>(dealii::Utilities::MPI::sum(static_cast<double>(cache.n_evaluations()), comm)));
+    return statistics;
+  }
+
+  template <int dim>
   void
   Simulation<dim>::write_output(const unsigned int index) const
   {
@@ -489,6 +512,7 @@ namespace ember
         report.summary()["data_flow"] = simulation.data_flow();
         simulation.run();
         simulation.write_results(results);
+        report.summary()["shape_data"] = simulation.shape_data_statistics();
         if (const JsonValue stats = simulation.checkpoint_statistics(); stats.has("written"))
           report.summary()["checkpoints"] = stats;
       }

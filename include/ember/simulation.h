@@ -95,6 +95,9 @@ namespace ember
     /** Checkpoints written, their size and time (null when the run writes none), for summary.json. */
     JsonValue
     checkpoint_statistics() const;
+    /** Whether shape data are kept, the megabytes each rank keeps, and the cells evaluated, for summary.json. */
+    JsonValue
+    shape_data_statistics() const;
     /** The couplings, the fields with their providers and readers, and the time scheme, for summary.json. */
     JsonValue
     data_flow() const;

@@ -195,8 +195,9 @@ namespace ember
     load.reinit(owned, comm);
     ghosted.reinit(owned, context.discretization.basis().locally_relevant_dofs(), comm);
     time_dependent_data = heat_operator->data_depend_on_time();
-    newton_solver       = std::make_unique<LinearSolver>(context.scene, "Heat", comm);
-    mass_solver         = std::make_unique<LinearSolver>(context.scene, "Heat", comm);
+    const auto stencil  = LinearSolver::stencil_of(context.scene);
+    newton_solver       = std::make_unique<LinearSolver>(context.scene, "Heat", comm, stencil);
+    mass_solver         = std::make_unique<LinearSolver>(context.scene, "Heat", comm, stencil);
     const unsigned int n_points = state->n_points();
     q_T.resize(n_points);
     q_Y.resize(n_points * m);

@@ -31,21 +31,47 @@ namespace ember
                       dealii::Patterns::Integer(1),
                       "Iterations after which an iterative solve counts as failed.");
     prm.declare_entry("AMG strong threshold",
-                      "0.25",
-                      dealii::Patterns::Double(0, 1),
-                      "BoomerAMG's strength threshold; wide, dense stencils (CRK, mass-dominated "
-                      "transient steps) may coarsen better with larger values such as 0.5-0.8.");
+                      "automatic",
+                      dealii::Patterns::Anything(),
+                      "BoomerAMG's strength threshold, a number in [0, 1], or automatic: 0.25 for a "
+                      "finite element's matrix, 0.7 for reproducing kernels', whose wide stencils "
+                      "coarsen into dense levels at 0.25 (a CRK step on 66,049 particles in 2d "
+                      "solves 3x faster at 0.7; verification/heat_transient_scaling).");
     prm.leave_subsection();
+  }
+
+  namespace
+  {
+    /** The scene's threshold, or the automatic one of the matrices' stencil. */
+    double
+    read_strong_threshold(const Scene &scene, const std::string &path, const LinearSolver::Stencil stencil)
+    {
+      const std::string text = scene.get(path);
+      if (text == "automatic")
+        return stencil == LinearSolver::Stencil::wide ? 0.7 : 0.25;
+      std::istringstream in(text);
+      double             value = 0;
+      if (!(in >> value) || !(in >> std::ws).eof() || !(value >= 0 && value <= 1))
+        scene.fail(path, "'" + text + "' is neither automatic nor a number in [0, 1]");
+      return value;
+    }
+  } // namespace
+
+  LinearSolver::Stencil
+  LinearSolver::stencil_of(const Scene &scene)
+  {
+    return scene.get("Discretization/Method") == "fe" ? Stencil::compact : Stencil::wide;
   }
 
   LinearSolver::LinearSolver(const Scene &      scene,
                              const std::string &section,
-                             MPI_Comm           mpi_communicator)
+                             MPI_Comm           mpi_communicator,
+                             const Stencil      stencil)
     : section(section)
     , solver_type(scene.get(section + "/Linear solver/Solver"))
     , relative_tolerance(scene.get_positive_double(section + "/Linear solver/Relative tolerance"))
     , maximum_iterations(scene.get_integer(section + "/Linear solver/Maximum iterations"))
-    , strong_threshold(scene.get_double(section + "/Linear solver/AMG strong threshold"))
+    , strong_threshold(read_strong_threshold(scene, section + "/Linear solver/AMG strong threshold", stencil))
     , mpi_communicator(mpi_communicator)
   {}
 

@@ -1,5 +1,7 @@
 #include <ember/discretization/shape_cache.h>
 
+#include <deal.II/grid/tria.h>
+
 namespace ember
 {
   template <int dim>
@@ -23,17 +25,70 @@ namespace ember
   }
 
   template <int dim>
+  void
+  ShapeCache<dim>::compute_all(const dealii::Triangulation<dim> &triangulation)
+  {
+    AssertThrow(keep, dealii::ExcMessage("internal error: shape data computed for keeping, but the scene keeps none"));
+    ShapeData<dim> unused;
+    for (const auto &c : triangulation.active_cell_iterators())
+      if (c->is_locally_owned())
+        cell(c, unused);
+  }
+
+  namespace
+  {
+    template <typename T>
+    std::size_t
+    bytes(const std::vector<T> &v)
+    {
+      return v.capacity() * sizeof(T);
+    }
+
+    template <int dim>
+    std::size_t
+    bytes(const ShapeData<dim> &data)
+    {
+      return sizeof(data) + bytes(data.dof_indices) + bytes(data.points) + bytes(data.JxW) + bytes(data.mesh_JxW) +
+             bytes(data.normals) + data.values.n_elements() * sizeof(double) +
+             (data.gradients.n_elements() + data.corrected_test_gradients.n_elements()) *
+               sizeof(dealii::Tensor<1, dim>);
+    }
+  } // namespace
+
+  template <int dim>
+  std::size_t
+  ShapeCache<dim>::memory_consumption() const
+  {
+    std::size_t total = bytes(cells);
+    for (const auto &kept : cells)
+      if (kept)
+        total += bytes(*kept);
+    for (const auto &[key, data] : faces)
+      total += sizeof(key) + bytes(data);
+    return total;
+  }
+
+  template <int dim>
+  unsigned long
+  ShapeCache<dim>::n_evaluations() const
+  {
+    return evaluations;
+  }
+
+  template <int dim>
   const ShapeData<dim> &
   ShapeCache<dim>::cell(const cell_iterator &cell, ShapeData<dim> &scratch) const
   {
     if (!keep)
       {
+        ++evaluations;
         shape_basis.reinit(cell, scratch);
         return scratch;
       }
     auto &kept = cells[cell->active_cell_index()];
     if (!kept)
       {
+        ++evaluations;
         kept = std::make_unique<ShapeData<dim>>();
         shape_basis.reinit(cell, *kept);
       }
@@ -65,6 +120,7 @@ namespace ember
   {
     if (keep)
       return this->cell(cell, scratch);
+    ++evaluations;
     shape_basis.reinit_values(cell, scratch);
     return scratch;
   }

@@ -149,7 +149,7 @@ namespace ember
               homogeneous_constraints->distribute_local_to_global(local, data.dof_indices, projection_matrix);
             }
         projection_matrix.compress(dealii::VectorOperation::add);
-        projection_solver = std::make_unique<LinearSolver>(scene, "Heat", comm);
+        projection_solver = std::make_unique<LinearSolver>(scene, "Heat", comm, LinearSolver::stencil_of(scene));
       }
     dealii::TimerOutput::Scope scope(timer, "heat: projection");
     projection_solver->solve(projection_matrix, x, rhs, false, true);

@@ -26,8 +26,24 @@ namespace ember
     static void
     declare_parameters(dealii::ParameterHandler &prm);
 
+    /**
+     * The matrices' stencil, which sets BoomerAMG's automatic strength
+     * threshold: compact for a finite element (9 entries a row of Q1 in 2d),
+     * wide for reproducing kernels (about 80 a row in 2d at a = 2 h), whose
+     * many weak couplings coarsen into dense levels at the usual 0.25.
+     */
+    enum class Stencil
+    {
+      compact,
+      wide
+    };
+
+    /** The stencil of the matrices of the scene's Discretization/Method: compact for "fe", wide otherwise. */
+    static Stencil
+    stencil_of(const Scene &scene);
+
     /** Read the settings at "<section>/Linear solver". */
-    LinearSolver(const Scene &scene, const std::string &section, MPI_Comm mpi_communicator);
+    LinearSolver(const Scene &scene, const std::string &section, MPI_Comm mpi_communicator, Stencil stencil);
 
     /**
      * Solve A x = b, @p x holding the initial guess (the current state):

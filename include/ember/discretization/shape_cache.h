@@ -2,6 +2,7 @@
 
 #include <ember/discretization/basis.h>
 
+#include <cstddef>
 #include <map>
 #include <memory>
 #include <vector>
@@ -12,11 +13,12 @@ namespace ember
    * The shape data of the scene's basis at each cell's standard quadrature
    * and at each boundary face, kept once computed when the scene asks for it.
    *
-   * The reference configuration does not change, and explicit dynamics asks
-   * for every cell at every sub-step, where reproducing kernel shape
-   * functions are costly to evaluate: then every physics of the scene shares
-   * the kept data. Without keeping, each call evaluates into the caller's
-   * scratch and costs no memory, which suits implicit runs on large meshes.
+   * The reference configuration does not change, and explicit dynamics (at
+   * every sub-step) and transient heat (at every step) ask for every cell,
+   * where reproducing kernel shape functions are costly to evaluate: then
+   * every physics of the scene shares the kept data, computed once by
+   * compute_all(). Without keeping, each call evaluates into the caller's
+   * scratch and costs no memory, which suits steady runs on large meshes.
    */
   template <int dim>
   class ShapeCache
@@ -31,6 +33,21 @@ namespace ember
     keep_shapes();
     bool
     keeps_shapes() const;
+
+    /**
+     * Compute and keep every locally owned cell now (keep_shapes() first).
+     * Boundary faces are kept when first asked for: most scenes need few.
+     */
+    void
+    compute_all(const dealii::Triangulation<dim> &triangulation);
+
+    /** Bytes held by the kept shape data on this rank. */
+    std::size_t
+    memory_consumption() const;
+
+    /** Cells the basis has evaluated so far, kept or into scratch (this rank). */
+    unsigned long
+    n_evaluations() const;
 
     /** Shape data of @p cell: the kept copy, or @p scratch filled. */
     const ShapeData<dim> &
@@ -61,6 +78,7 @@ namespace ember
   private:
     const Basis<dim> &                                   shape_basis;
     bool                                                 keep = false;
+    mutable unsigned long                                evaluations = 0;
     mutable std::vector<std::unique_ptr<ShapeData<dim>>> cells;
     mutable std::map<unsigned int, ShapeData<dim>>       faces;
   };

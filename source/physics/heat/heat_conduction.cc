@@ -116,7 +116,8 @@ namespace ember
         scene.fail("Heat/Fixed temperature boundaries",
                    "boundary " + std::to_string(id) + " also has a flux or convective condition");
 
-    linear_solver = std::make_unique<LinearSolver>(scene, "Heat", context.domain.communicator());
+    linear_solver = std::make_unique<LinearSolver>(scene, "Heat", context.domain.communicator(),
+                                                   LinearSolver::stencil_of(scene));
   }
 
   template <int dim>
@@ -134,6 +135,13 @@ namespace ember
   HeatConduction<dim>::is_transient() const
   {
     return time_integration != "steady";
+  }
+
+  template <int dim>
+  bool
+  HeatConduction<dim>::keeps_shapes() const
+  {
+    return is_transient();
   }
 
   template <int dim>
@@ -388,10 +396,12 @@ namespace ember
                         steady ? 0.0 : rho_c / time_step};
     {
       dealii::TimerOutput::Scope scope(context.timer, "heat: assembly");
+      const unsigned long        evaluated_before = context.discretization.shapes().n_evaluations();
       assemble(w,
                new_size ? Assembly::matrix_and_rhs : (matrix_assembled ? Assembly::rhs_only : Assembly::matrix_aside),
                system_matrix,
                system_rhs);
+      shape_evaluations += context.discretization.shapes().n_evaluations() - evaluated_before;
     }
     {
       dealii::TimerOutput::Scope scope(context.timer, "heat: solve");
@@ -446,6 +456,10 @@ namespace ember
           const ShapeData<dim> &data = context.discretization.shapes().cell(cell, scratch);
           local.matrix.reinit(data.n_dofs(), data.n_dofs());
           local.rhs.reinit(data.n_dofs());
+          local.with_matrix = what != Assembly::rhs_only ||
+                              std::any_of(data.dof_indices.begin(), data.dof_indices.end(), [&](const auto i) {
+                                return field_constraints.is_inhomogeneously_constrained(i);
+                              });
           add_volume_terms(cell, data, w, local);
           add_boundary_terms(cell, data, w, local);
           if (what == Assembly::matrix_and_rhs)
@@ -495,8 +509,16 @@ namespace ember
     T.reinit(data, temperature->coefficients());
 
     std::vector<double> f_new, f_old, T_now, q_point, dq_point;
-    values_at(*source, w.new_time, data.points, f_new);
-    values_at(*source, w.old_time, data.points, f_old);
+    if (has_source)
+      {
+        values_at(*source, w.new_time, data.points, f_new);
+        values_at(*source, w.old_time, data.points, f_old);
+      }
+    else // "0": not worth a parser evaluation at every point of every step
+      {
+        f_new.assign(data.n_points(), 0.0);
+        f_old.assign(data.n_points(), 0.0);
+      }
     // A temperature-dependent source (steady Newton iteration), linearized
     // about the current iterate: q(T) ~ q(T_k) + q'(T_k) (T - T_k).
     if (point_source != nullptr)
@@ -522,9 +544,10 @@ namespace ember
           {
             const double v_i      = data.values(i, q);
             const auto & grad_v_i = data.test_gradient(i, q);
-            for (unsigned int j = 0; j < n; ++j)
-              local.matrix(i, j) +=
-                ((w.mass - dq) * v_i * data.values(j, q) + th * k * (grad_v_i * data.gradients(j, q))) * dx;
+            if (local.with_matrix)
+              for (unsigned int j = 0; j < n; ++j)
+                local.matrix(i, j) +=
+                  ((w.mass - dq) * v_i * data.values(j, q) + th * k * (grad_v_i * data.gradients(j, q))) * dx;
             local.rhs(i) += (w.mass * T_old * v_i - (1 - th) * k * (grad_T_old * grad_v_i) + f * v_i) * dx;
           }
       }
@@ -604,8 +627,9 @@ namespace ember
         {
           const double v_a = data.values(a, q);
           const double ds  = data.JxW[q];
-          for (unsigned int b = 0; b < data.n_dofs(); ++b)
-            local.matrix(face.local[a], face.local[b]) += th * h * v_a * data.values(b, q) * ds;
+          if (local.with_matrix)
+            for (unsigned int b = 0; b < data.n_dofs(); ++b)
+              local.matrix(face.local[a], face.local[b]) += th * h * v_a * data.values(b, q) * ds;
           local.rhs(face.local[a]) += h * (th * g_new[q] + (1 - th) * (g_old[q] - face.T[q])) * v_a * ds;
         }
   }
@@ -629,7 +653,7 @@ namespace ember
           {
             const double v_a    = data.values(a, q);
             const double dv_a_n = data.gradients(a, q) * n_q;
-            for (unsigned int b = 0; b < data.n_dofs(); ++b)
+            for (unsigned int b = 0; b < data.n_dofs() && local.with_matrix; ++b)
               {
                 const double v_b    = data.values(b, q);
                 const double dv_b_n = data.gradients(b, q) * n_q;
@@ -747,6 +771,9 @@ namespace ember
     results["heat_linear_solves"]     = n_solves;
     results["heat_linear_iterations"] = linear_iterations;
     results["heat_last_iterations"]   = last_iterations;
+    if (is_transient())
+      results["heat_shape_evaluations"] =
+        dealii::Utilities::MPI::sum(shape_evaluations, context.domain.communicator());
     // MUMPS factorizes once a matrix: a transient run once a step size, not once a step.
     if (linear_solver->type() == "mumps")
       results["heat_factorizations"] = linear_solver->n_factorizations();

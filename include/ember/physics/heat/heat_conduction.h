@@ -65,6 +65,9 @@ namespace ember
     connect() override;
     bool
     is_transient() const override;
+    /** A transient run assembles at every step: then the scene keeps the shapes. */
+    bool
+    keeps_shapes() const override;
     StepKind
     step_kind() const override;
     std::string
@@ -141,6 +144,12 @@ namespace ember
     {
       dealii::FullMatrix<double> matrix;
       dealii::Vector<double>     rhs;
+      /**
+       * Whether the matrix is wanted: a right-hand side alone needs it only
+       * where a cell has unknowns with inhomogeneous constraints (their
+       * lifting); elsewhere the kept matrix makes its O(n^2) terms a waste.
+       */
+      bool with_matrix = true;
     };
 
     /** The data of one boundary face in a cell's numbering, with T and grad T of the old state. */
@@ -189,6 +198,8 @@ namespace ember
     bool                                     matrix_assembled  = false;
     unsigned long                            linear_iterations = 0;
     unsigned long                            n_solves          = 0;
+    /** Cells the basis evaluated during the steps (none when the shapes are kept). */
+    unsigned long                            shape_evaluations = 0;
     unsigned int                             last_iterations   = 0;
     /** A temperature-dependent source a coupling publishes for the steady solve, or null. */
     const PointHeatSource<dim> *steady_source = nullptr;
