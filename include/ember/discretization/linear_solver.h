@@ -16,8 +16,9 @@ namespace ember
   /**
    * The linear solver of a physics, as the scene chooses it in its "Linear
    * solver" subsection: conjugate gradients preconditioned by hypre's
-   * BoomerAMG (default, scales to large problems) or MUMPS' sparse direct
-   * factorization (robust, for small and badly conditioned systems).
+   * BoomerAMG (default, scales to large problems) or by the diagonal (where
+   * AMG cannot coarsen), or MUMPS' sparse direct factorization (robust, for
+   * small and badly conditioned systems).
    */
   class LinearSolver
   {
@@ -64,11 +65,11 @@ namespace ember
           bool                                            matrix_changed,
           bool                                            symmetric = true);
 
-    /** How many times MUMPS factorized a matrix (0 for cg-amg). */
+    /** How many times MUMPS factorized a matrix (0 for the iterative solvers). */
     unsigned long
     n_factorizations() const;
 
-    /** "cg-amg" or "mumps". */
+    /** "cg-amg", "cg-jacobi" or "mumps". */
     const std::string &
     type() const;
 
@@ -80,12 +81,17 @@ namespace ember
     double       strong_threshold;
     MPI_Comm     mpi_communicator;
 
-    std::unique_ptr<dealii::PETScWrappers::PreconditionBoomerAMG> amg;
+    /** BoomerAMG or the diagonal, kept while the matrix does not change. */
+    std::unique_ptr<dealii::PETScWrappers::PreconditionBase> preconditioner;
     /** MUMPS, which keeps the factors of direct_matrix between solves, and its control. */
     std::unique_ptr<dealii::SolverControl>                   direct_control;
     std::unique_ptr<dealii::PETScWrappers::SparseDirectMUMPS> direct;
     const dealii::PETScWrappers::MPI::SparseMatrix *          direct_matrix = nullptr;
     unsigned long                                             factorizations = 0;
+
+    /** The iterative solvers' preconditioner of @p matrix. */
+    void
+    build_preconditioner(const dealii::PETScWrappers::MPI::SparseMatrix &matrix, bool symmetric);
 
     /** Solve with MUMPS, factorizing @p matrix only when it is new or changed. */
     void
