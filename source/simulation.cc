@@ -383,8 +383,7 @@ namespace ember
     for (const double bytes : dealii::Utilities::MPI::all_gather(comm, static_cast<double>(cache.memory_consumption())))
       per_rank.push_back(JsonValue(bytes / (1024.0 * 1024.0)));
     statistics["megabytes_per_rank"] = per_rank;
-    statistics["evaluations"] =
-      JsonValue(static_cast<double>(dealii::Utilities::MPI::sum(static_cast<double>(cache.n_evaluations()), comm)));
+    statistics["evaluations"]        = dealii::Utilities::MPI::sum(cache.n_evaluations(), comm);
     return statistics;
   }
 

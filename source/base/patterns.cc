@@ -39,26 +39,27 @@ namespace ember
       return std::make_unique<Positive>();
     }
 
-    Optional::Optional(const dealii::Patterns::PatternBase &pattern)
+    Optional::Optional(const dealii::Patterns::PatternBase &pattern, const std::string &keyword)
       : inner(pattern.clone())
+      , keyword(keyword)
     {}
 
     bool
     Optional::match(const std::string &test_string) const
     {
-      return trim(test_string).empty() || inner->match(test_string);
+      return trim(test_string) == keyword || inner->match(test_string);
     }
 
     std::string
     Optional::description(const OutputStyle style) const
     {
-      return "[Optional " + inner->description(style) + "]";
+      return "[Optional " + inner->description(style) + (keyword.empty() ? "" : " or " + keyword) + "]";
     }
 
     std::unique_ptr<dealii::Patterns::PatternBase>
     Optional::clone() const
     {
-      return std::make_unique<Optional>(*inner);
+      return std::make_unique<Optional>(*inner, keyword);
     }
 
     dealii::Patterns::List
@@ -105,6 +106,8 @@ namespace ember
       }
     if (std::regex_match(description, m, std::regex(R"(\[Selection (.*) \])")))
       return "must be one of " + std::regex_replace(m[1].str(), std::regex(R"(\|)"), ", ");
+    if (std::regex_match(description, m, std::regex(R"(\[Optional (\[.*\]) or (\S+)\])")))
+      return requirement_of_pattern(m[1]) + ", or " + m[2].str();
     if (std::regex_match(description, m, std::regex(R"(\[Optional (.*)\])")))
       return requirement_of_pattern(m[1]) + ", or empty";
     if (std::regex_match(description, m, std::regex(R"(\[List of <\[Selection (.*) \]> of length .*\])")))

@@ -35,7 +35,7 @@ namespace ember
                       "Iterations after which an iterative solve counts as failed.");
     prm.declare_entry("AMG strong threshold",
                       "automatic",
-                      dealii::Patterns::Anything(),
+                      Patterns::Optional(dealii::Patterns::Double(0, 1), "automatic"),
                       "BoomerAMG's strength threshold, a number in [0, 1], or automatic: 0.25 for a "
                       "finite element's matrix, 0.7 for reproducing kernels', whose wide stencils "
                       "coarsen into dense levels at 0.25 (a CRK step on 66,049 particles in 2d "
@@ -49,14 +49,9 @@ namespace ember
     double
     read_strong_threshold(const Scene &scene, const std::string &path, const LinearSolver::Stencil stencil)
     {
-      const std::string text = scene.get(path);
-      if (text == "automatic")
+      if (scene.get(path) == "automatic")
         return stencil == LinearSolver::Stencil::wide ? 0.7 : 0.25;
-      std::istringstream in(text);
-      double             value = 0;
-      if (!(in >> value) || !(in >> std::ws).eof() || !(value >= 0 && value <= 1))
-        scene.fail(path, "'" + text + "' is neither automatic nor a number in [0, 1]");
-      return value;
+      return scene.get_double(path); // the pattern admits nothing else
     }
   } // namespace
 

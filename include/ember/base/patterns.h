@@ -26,11 +26,15 @@ namespace ember
       clone() const override;
     };
 
-    /** Empty, or what @p pattern matches: "[Optional <pattern>]". */
+    /**
+     * Empty, or what @p pattern matches: "[Optional <pattern>]". With a
+     * @p keyword, that word instead of empty (a value the program chooses):
+     * "[Optional <pattern> or <keyword>]".
+     */
     class Optional : public dealii::Patterns::PatternBase
     {
     public:
-      explicit Optional(const dealii::Patterns::PatternBase &pattern);
+      explicit Optional(const dealii::Patterns::PatternBase &pattern, const std::string &keyword = "");
       bool
       match(const std::string &test_string) const override;
       std::string
@@ -40,6 +44,7 @@ namespace ember
 
     private:
       std::unique_ptr<dealii::Patterns::PatternBase> inner;
+      std::string                                    keyword;
     };
 
     /** A point or vector of 2 or 3 coordinates separated by commas. */
