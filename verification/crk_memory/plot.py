@@ -4,18 +4,16 @@
 Writes doc/figures/crk_memory.png. Usage: verification/crk_memory/plot.py
 """
 import os
-
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
+import sys
 
 here = os.path.dirname(os.path.abspath(__file__))
-root = os.path.dirname(os.path.dirname(here))
+sys.path.insert(0, os.path.dirname(here))
+import figures  # noqa: E402
+
+plt = figures.pyplot() or sys.exit("plot.py needs matplotlib (python3-matplotlib)")
 labels, memory = [], []
-for line in open(os.path.join(here, "results.md")):
-    cells = [c.strip() for c in line.strip().strip("|").split("|")]
-    if len(cells) == 7 and cells[1] in ("1", "2"):
+for cells in figures.table_rows(os.path.join(here, "results.md"), 7):
+    if cells[1] in ("1", "2"):
         labels.append("%s\n%s rank%s" % (cells[0].split(" (")[0], cells[1], "s" if cells[1] == "2" else ""))
         memory.append(float(cells[3]))
 fig, ax = plt.subplots(figsize=(7, 4))
@@ -24,5 +22,4 @@ for k, m in enumerate(memory):
     ax.text(k, m, "%.0f" % m, ha="center", va="bottom")
 ax.set_ylabel("peak memory of the largest rank (MB)")
 ax.set_title("2d CRK, 90,601 particles: distributed (Euclidean) against replicated (graph)")
-fig.tight_layout()
-fig.savefig(os.path.join(root, "doc", "figures", "crk_memory.png"), dpi=110)
+figures.save(fig, "crk_memory")

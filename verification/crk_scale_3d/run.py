@@ -18,10 +18,14 @@ import argparse
 import json
 import os
 import subprocess
+import sys
 import time
 
 here = os.path.dirname(os.path.abspath(__file__))
 root = os.path.dirname(os.path.dirname(here))
+sys.path.insert(0, os.path.dirname(here))
+import figures  # noqa: E402
+
 parser = argparse.ArgumentParser()
 parser.add_argument("--build", default=os.path.join(root, "build"))
 parser.add_argument("--cells", type=int, default=100)
@@ -99,11 +103,8 @@ def main():
 
 
 def plot(runs):
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
+    plt = figures.pyplot()
+    if plt is None:
         return
     labels = ["%s, %d rank%s" % ("CRK" if r["method"] == "crk" else "FE Q1", r["ranks"], "s" if r["ranks"] > 1 else "")
               for r in runs]
@@ -115,9 +116,7 @@ def plot(runs):
     for a in ax:
         a.tick_params(axis="x", labelrotation=20)
     fig.suptitle("3d explicit mechanics, %d particles (cube.prm)" % runs[0]["nodes"])
-    fig.tight_layout()
-    os.makedirs(os.path.join(root, "doc", "figures"), exist_ok=True)
-    fig.savefig(os.path.join(root, "doc", "figures", "crk_scale_3d.png"), dpi=110)
+    figures.save(fig, "crk_scale_3d")
 
 
 if __name__ == "__main__":

@@ -17,10 +17,14 @@ import argparse
 import json
 import os
 import subprocess
+import sys
 import time
 
 here = os.path.dirname(os.path.abspath(__file__))
 root = os.path.dirname(os.path.dirname(here))
+sys.path.insert(0, os.path.dirname(here))
+import figures  # noqa: E402
+
 parser = argparse.ArgumentParser()
 parser.add_argument("--build", default=os.path.join(root, "build"))
 parser.add_argument("--work", default="/tmp/ember_heat_transient")
@@ -74,11 +78,8 @@ def table(rows):
 
 
 def plot(rows):
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
+    plt = figures.pyplot()
+    if plt is None:
         return
     fig, ax = plt.subplots(1, 2, figsize=(11, 4))
     for scene, dim in (("square.prm", "2d"), ("cube.prm", "3d")):
@@ -96,9 +97,7 @@ def plot(rows):
         a.grid(True, which="both", alpha=0.3)
         a.legend()
     fig.suptitle("Transient heat, backward Euler, one core")
-    fig.tight_layout()
-    os.makedirs(os.path.join(root, "doc", "figures"), exist_ok=True)
-    fig.savefig(os.path.join(root, "doc", "figures", "heat_transient_scaling.png"), dpi=110)
+    figures.save(fig, "heat_transient_scaling")
 
 
 def main():

@@ -4,20 +4,15 @@
 Writes doc/figures/mechanics_throughput.png. Usage: verification/mechanics_throughput/plot.py
 """
 import os
-
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
+import sys
 
 here = os.path.dirname(os.path.abspath(__file__))
-root = os.path.dirname(os.path.dirname(here))
-rows = []
-for line in open(os.path.join(here, "results.md")):
-    cells = [c.strip() for c in line.strip().strip("|").split("|")]
-    if len(cells) == 9 and cells[0] in ("fe", "crk"):
-        rows.append({"method": cells[0], "nodes": int(cells[2]), "ranks": int(cells[3]), "steps": int(cells[4]),
-                     "cost": float(cells[8])})
+sys.path.insert(0, os.path.dirname(here))
+import figures  # noqa: E402
+
+plt = figures.pyplot() or sys.exit("plot.py needs matplotlib (python3-matplotlib)")
+rows = [{"method": c[0], "nodes": int(c[2]), "ranks": int(c[3]), "steps": int(c[4]), "cost": float(c[8])}
+        for c in figures.table_rows(os.path.join(here, "results.md"), 9) if c[0] in ("fe", "crk")]
 fig, ax = plt.subplots(1, 2, figsize=(10, 4))
 for method, label in (("fe", "FE Q1"), ("crk", "CRK linear")):
     one = [r for r in rows if r["method"] == method and r["ranks"] == 1]
@@ -30,5 +25,4 @@ for a in ax:
     a.grid(True, which="both", alpha=0.3)
     a.legend()
 fig.suptitle("Explicit mechanics, copper Taylor bar, one core")
-fig.tight_layout()
-fig.savefig(os.path.join(root, "doc", "figures", "mechanics_throughput.png"), dpi=110)
+figures.save(fig, "mechanics_throughput")
