@@ -328,8 +328,7 @@ namespace ember
     std::map<unsigned int, NodalDomain<dim>> nodal_domains;
     const auto &                             cloud = basis.particles();
     const dealii::FE_Q<dim>                  q1(1);
-    const auto                               n_gauss =
-      static_cast<unsigned int>(std::round(std::pow(basis.cell_quadrature().size(), 1.0 / dim)));
+    const unsigned int                       n_gauss = basis.nodal_domain_points_per_direction();
     for (const auto &cell : domain.triangulation().active_cell_iterators())
       if (cell->is_locally_owned())
         {

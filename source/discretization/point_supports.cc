@@ -14,6 +14,8 @@ namespace ember
     test_gradients.clear();
     values.clear();
     hessians.clear();
+    hessian_entries.clear();
+    hessian_offsets.assign(hessian_table != nullptr ? 1 : 0, 0);
     for (unsigned int q = 0; q < data.n_points(); ++q)
       {
         for (unsigned int i = 0; i < n; ++i)
@@ -29,10 +31,15 @@ namespace ember
             values.push_back(data.values(i, q));
             if (has_test)
               test_gradients.push_back(data.corrected_test_gradients(i, q));
-            if (hessian_table != nullptr)
-              hessians.push_back((*hessian_table)(i, q));
+            if (hessian_table != nullptr && (*hessian_table)(i, q).norm_square() != 0)
+              {
+                hessian_entries.push_back(local.size() - 1 - offsets.back());
+                hessians.push_back((*hessian_table)(i, q));
+              }
           }
         offsets.push_back(local.size());
+        if (hessian_table != nullptr)
+          hessian_offsets.push_back(hessians.size());
       }
     dense_size = static_cast<std::size_t>(n) * data.n_points();
   }

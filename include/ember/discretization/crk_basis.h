@@ -91,6 +91,13 @@ namespace ember
     bool
     integrates_at_particles() const;
 
+    /** scni: Gauss points a direction on each piece of a nodal domain (Nodal domain points). */
+    unsigned int
+    nodal_domain_points_per_direction() const
+    {
+      return nodal_domain_points;
+    }
+
     /** Bytes held by the particle layer on this rank (particles, candidate lists, distances, VCI). */
     std::size_t
     memory_consumption() const;
@@ -118,6 +125,7 @@ namespace ember
     dealii::MappingQCache<dim> mapping;
     dealii::FE_Q<dim>       q1;
     dealii::QGauss<dim>     quadrature;
+    unsigned int            nodal_domain_points;
     /** Gauss on each face; with scni Gauss on each half (quarter) of it, the nodal domains' boundary rule. */
     dealii::Quadrature<dim - 1> face_quadrature;
     mutable dealii::FEValues<dim>     cell_values;

@@ -31,9 +31,17 @@ namespace ember
       const dealii::Tensor<1, dim> *gradient;
       const dealii::Tensor<1, dim> *test_gradient;
       const double *                value;
-      /** Second derivatives (nodal integration's stabilization); null when not kept. */
-      const dealii::Tensor<2, dim> *hessian;
       unsigned int                  size;
+      /**
+       * Second derivatives (nodal integration's stabilization), only where
+       * they are nonzero: hessian[e] belongs to entry hessian_entry[e] of
+       * this point (an index below size), e < n_hessian. A smoothed gradient
+       * reaches about twice the unknowns of the second derivatives at the
+       * particle, so the stabilization skips half the entries.
+       */
+      const dealii::Tensor<2, dim> *hessian;
+      const unsigned int *          hessian_entry;
+      unsigned int                  n_hessian;
     };
 
     /** Compress @p data (its values, gradients and test gradients) and, if given, @p hessians at its points. */
@@ -44,12 +52,15 @@ namespace ember
     at_point(const unsigned int q) const
     {
       const unsigned int begin = offsets[q];
+      const unsigned int first = hessian_offsets.empty() ? 0 : hessian_offsets[q];
       return {local.data() + begin,
               gradients.data() + begin,
               (test_gradients.empty() ? gradients.data() : test_gradients.data()) + begin,
               values.data() + begin,
-              hessians.empty() ? nullptr : hessians.data() + begin,
-              offsets[q + 1] - begin};
+              offsets[q + 1] - begin,
+              hessians.empty() ? nullptr : hessians.data() + first,
+              hessian_entries.empty() ? nullptr : hessian_entries.data() + first,
+              hessian_offsets.empty() ? 0 : hessian_offsets[q + 1] - first};
     }
 
     /** Unknowns kept, summed over the points. */
@@ -71,6 +82,8 @@ namespace ember
     std::vector<unsigned int>           local;
     std::vector<dealii::Tensor<1, dim>> gradients, test_gradients;
     std::vector<double>                 values;
+    /** The nonzero second derivatives, point after point, and the entry of its point each belongs to. */
+    std::vector<unsigned int>           hessian_offsets, hessian_entries;
     std::vector<dealii::Tensor<2, dim>> hessians;
     std::size_t                         dense_size = 0;
   };

@@ -349,21 +349,28 @@ namespace ember
             history = scratch.data();
           }
         const bool yielding = !s.plastic_increment.empty() && s.plastic_increment[q] > 0;
-        for (unsigned int d = 0; d < dim; ++d)
+        // G_d,cb = sum_k u_k,c d^2 Psi_k / dX_b dX_d for every d in one pass
+        // over the unknowns (each second derivative read once), then S_d, then
+        // the forces in a second pass.
+        double G[dim][dim][dim] = {};
+        for (unsigned int e = 0; e < at.n_hessian; ++e)
           {
-            // G_cb = sum_k u_k,c d^2 Psi_k / dX_b dX_d, its change since the last update, and S's.
-            double *S_d = history + d * dim * dim, *G_d = history + block + d * dim * dim;
-            double  G[dim][dim] = {}, dG[dim][dim], S[dim][dim];
-            for (unsigned int k = 0; k < at.size; ++k)
-              {
-                const dealii::Tensor<1, dim> &u = s.u[at.local[k]];
-                for (unsigned int c = 0; c < dim; ++c)
-                  for (unsigned int b = 0; b < dim; ++b)
-                    G[c][b] += u[c] * at.hessian[k][b][d];
-              }
+            const dealii::Tensor<1, dim> &u = s.u[at.local[at.hessian_entry[e]]];
+            const dealii::Tensor<2, dim> &H = at.hessian[e];
             for (unsigned int c = 0; c < dim; ++c)
               for (unsigned int b = 0; b < dim; ++b)
-                dG[c][b] = G[c][b] - G_d[c * dim + b];
+                for (unsigned int d = 0; d < dim; ++d)
+                  G[d][c][b] += u[c] * H[b][d];
+          }
+        double S[dim][dim][dim];
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            // The change of G_d since the last update, and S_d's.
+            double *S_d = history + d * dim * dim, *G_d = history + block + d * dim * dim;
+            double  dG[dim][dim];
+            for (unsigned int c = 0; c < dim; ++c)
+              for (unsigned int b = 0; b < dim; ++b)
+                dG[c][b] = G[d][c][b] - G_d[c * dim + b];
             for (unsigned int i = 0; i < dim; ++i)
               for (unsigned int j = 0; j < dim; ++j)
                 {
@@ -371,23 +378,27 @@ namespace ember
                   for (unsigned int c = 0; c < dim; ++c)
                     for (unsigned int b = 0; b < dim; ++b)
                       dS += reference_tangent[i][j][c][b] * dG[c][b];
-                  S[i][j] = yielding ? 0.0 : S_d[i * dim + j] + dS;
+                  S[d][i][j] = yielding ? 0.0 : S_d[i * dim + j] + dS;
                 }
             for (unsigned int i = 0; i < dim; ++i)
               for (unsigned int j = 0; j < dim; ++j)
                 {
-                  history[2 * block] += 0.5 * M * (S[i][j] + S_d[i * dim + j]) * dG[i][j];
-                  S_d[i * dim + j] = S[i][j];
-                  G_d[i * dim + j] = G[i][j];
+                  history[2 * block] += 0.5 * M * (S[d][i][j] + S_d[i * dim + j]) * dG[i][j];
+                  S_d[i * dim + j] = S[d][i][j];
+                  G_d[i * dim + j] = G[d][i][j];
                 }
-            for (unsigned int k = 0; k < at.size; ++k)
-              for (unsigned int i = 0; i < dim; ++i)
-                {
-                  double force = 0;
+          }
+        for (unsigned int e = 0; e < at.n_hessian; ++e)
+          {
+            const dealii::Tensor<2, dim> &H = at.hessian[e];
+            for (unsigned int i = 0; i < dim; ++i)
+              {
+                double force = 0;
+                for (unsigned int d = 0; d < dim; ++d)
                   for (unsigned int j = 0; j < dim; ++j)
-                    force += S[i][j] * at.hessian[k][j][d];
-                  s.f[at.local[k]][i] -= M * force;
-                }
+                    force += S[d][i][j] * H[j][d];
+                s.f[at.local[at.hessian_entry[e]]][i] -= M * force;
+              }
           }
         totals.stored += history[2 * block];
       }
