@@ -13,4 +13,8 @@ METHODS = {
                   "Discretization/CRK/Integration=vci"],
     # One point a particle: stabilized conforming nodal integration (doc/mechanics.md).
     "crk scni": ["Discretization/Method=crk", "Discretization/CRK/Integration=scni"],
+    # ... with one Gauss point on each half face of a nodal domain instead of 2 (a quarter of the
+    # boundary points in 3d; the 2d copper bar's final length moves by 1.3e-3).
+    "crk scni 1": ["Discretization/Method=crk", "Discretization/CRK/Integration=scni",
+                   "Discretization/CRK/Nodal domain points=1"],
 }

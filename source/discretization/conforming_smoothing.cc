@@ -22,6 +22,7 @@
 
 #include <ember/base/input_error.h>
 #include <ember/discretization/crk_basis.h>
+#include <ember/discretization/kernel_cuts.h>
 #include <ember/discretization/nodal_integration.h>
 #include <ember/discretization/shape_cache.h>
 #include <ember/geometry/domain.h>
@@ -121,6 +122,27 @@ namespace ember
             }
         }
       return out;
+    }
+
+    /** @p all without the points of quadrants whose vertex particle (@p at_vertex) is cut. */
+    template <int dim>
+    QuadrantPoints<dim>
+    without_cut_quadrants(const QuadrantPoints<dim> &      all,
+                          const std::vector<unsigned int> &at_vertex,
+                          const KernelCuts<dim> *          cuts)
+    {
+      if (cuts == nullptr)
+        return all;
+      QuadrantPoints<dim> kept;
+      for (unsigned int q = 0; q < all.points.size(); ++q)
+        if (!cuts->contains(at_vertex[all.corner[q]]))
+          {
+            kept.points.push_back(all.points[q]);
+            kept.weights.push_back(all.weights[q]);
+            kept.normals.push_back(all.normals[q]);
+            kept.corner.push_back(all.corner[q]);
+          }
+      return kept;
     }
 
     /** @p nd as numbers: weight, area, radius, moments, then the gradient and hoop rows (sizes first). */
@@ -332,17 +354,19 @@ namespace ember
     for (const auto &cell : domain.triangulation().active_cell_iterators())
       if (cell->is_locally_owned())
         {
-          const QuadrantPoints<dim>     quadrants = quadrant_points<dim>(cell, n_gauss);
+          // The cell's candidates are its Gauss data's: the particles at its vertices are among them.
+          const auto &g         = gauss.cell(cell);
+          const auto  at_vertex = vertex_particles(cell, g, cloud);
+          // A failed particle's quadrants are holes: no kernel reaches inside them.
+          const QuadrantPoints<dim>     quadrants = without_cut_quadrants(quadrant_points<dim>(cell, n_gauss), at_vertex, cuts);
           const dealii::Quadrature<dim> quadrature(quadrants.points, quadrants.weights);
           ShapeData<dim>                shapes;
-          basis.reinit(cell, quadrature, shapes);
+          basis.reinit(cell, quadrature, shapes, cuts);
           dealii::FEValues<dim> geometry(dealii::StaticMappingQ1<dim>::mapping,
                                          q1,
                                          quadrature,
                                          dealii::update_jacobians | dealii::update_quadrature_points);
           geometry.reinit(cell);
-          const auto at_vertex = vertex_particles(cell, shapes, cloud);
-          const auto &g         = gauss.cell(cell);
           for (const unsigned int v : cell->vertex_indices())
             for (unsigned int q = 0; q < g.n_points(); ++q)
               vertex_measure[at_vertex[v]] += q1.shape_value(v, basis.cell_quadrature().point(q)) * g.JxW[q];
@@ -377,13 +401,19 @@ namespace ember
           const ShapeData<dim>                           old          = nodal.data;
           const PointMajorTable<dealii::Tensor<2, dim>> old_hessians = nodal.hessians;
           std::map<unsigned int, unsigned int>           place;
-          std::vector<dealii::types::global_dof_index>   dofs = old.dof_indices;
+          // A rebuild keeps the list it replaces (cuts only remove unknowns from a point's reach).
+          std::vector<dealii::types::global_dof_index> dofs =
+            layout != nullptr ? layout->cells[cell->active_cell_index()].data.dof_indices : old.dof_indices;
           for (unsigned int i = 0; i < dofs.size(); ++i)
             place[dofs[i]] = i;
           for (unsigned int q = 0; q < old.n_points(); ++q)
+            if (nodal_domains.count(nodal.particle[q]) > 0) // a cut particle has none
             for (const auto &[J, g] : nodal_domains.at(nodal.particle[q]).gradient)
               if (place.count(J) == 0)
                 {
+                  if (layout != nullptr)
+                    throw RunError("nodal integration: a cut nodal domain reaches unknown " + std::to_string(J) +
+                                   ", which it did not reach before the cut");
                   place[J] = dofs.size();
                   dofs.push_back(J);
                 }
@@ -395,6 +425,8 @@ namespace ember
             nodal.hessians.reinit(dofs.size(), old.n_points());
           for (unsigned int q = 0; q < old.n_points(); ++q)
             {
+              if (nodal_domains.count(nodal.particle[q]) == 0)
+                continue; // a cut particle: its rows stay empty
               const NodalDomain<dim> &nd = nodal_domains.at(nodal.particle[q]);
               data.points[q]             = old.points[q];
               // On a body of revolution the point sits at its domain's mean

@@ -7,6 +7,7 @@
 #include <ember/base/input_error.h>
 #include <ember/base/scene.h>
 #include <ember/discretization/crk_basis.h>
+#include <ember/discretization/kernel_cuts.h>
 #include <ember/geometry/domain.h>
 #include <ember/io/particle_output.h>
 
@@ -67,9 +68,11 @@ namespace ember
                       Integer(1, 6),
                       "With scni: Gauss points in each direction on each piece of a nodal domain's "
                       "boundary (a half face of a cell) and inside each quadrant. The boundary faces' "
-                      "terms use the same points, so the patch test holds to round-off with any number. "
+                      "terms use the same points, so the discrete divergence identity holds with any number. "
                       "On the copper Taylor bar 2 gives the final length of 3 to 5e-6 and 1 to 1.3e-3; "
-                      "in 3d the boundary terms cost in proportion to the square of the number.");
+                      "in 3d the boundary terms cost in proportion to the square of the number, but 1 no "
+                      "longer integrates the faces of distorted hexahedra exactly (the 3d patch test on a "
+                      "distorted mesh: 4.1e-6 instead of 1e-14).");
     prm.declare_entry("Particle degree",
                       "1",
                       Integer(1, 4),
@@ -301,7 +304,8 @@ namespace ember
                                 const dealii::FEValuesBase<dim> &  values,
                                 const unsigned int                 q,
                                 const std::vector<double> &        vertex_distance,
-                                std::vector<rk::Neighbor<dim>> &   neighbors) const
+                                std::vector<rk::Neighbor<dim>> &   neighbors,
+                                const KernelCuts<dim> *            cuts) const
   {
     const unsigned int        c    = cell->active_cell_index();
     const auto &              cand = candidates[c];
@@ -331,6 +335,9 @@ namespace ember
             if (visibility && visibility->blocked(sight_origins[cand[i]], x, blocking_faces[c]))
               nb.distance = 2 * nb.support; // the window is cut here
           }
+        if (cuts != nullptr && cuts->blocks(cloud->position(cand[i]), x))
+          nb.distance = 2 * nb.support; // behind a failed particle's nodal domain
+
       }
   }
 
@@ -388,7 +395,8 @@ namespace ember
   CRKBasis<dim>::evaluate(const cell_iterator &            cell,
                           const dealii::FEValuesBase<dim> &values,
                           ShapeData<dim> &                 data,
-                          dealii::Table<2, double> *       windows) const
+                          dealii::Table<2, double> *       windows,
+                          const KernelCuts<dim> *          cuts) const
   {
     const auto &       cand = candidates[cell->active_cell_index()];
     const unsigned int n    = cand.size();
@@ -422,7 +430,7 @@ namespace ember
         data.points[q]             = x;
         data.mesh_JxW[q]           = values.JxW(q);
         data.JxW[q]                = values.JxW(q) * domain.measure_weight(x);
-        find_neighbors(cell, values, q, vertex_distance, neighbors);
+        find_neighbors(cell, values, q, vertex_distance, neighbors, cuts);
         check_moment_matrix(kernel->evaluate(neighbors, psi, grad_psi), x);
         for (unsigned int i = 0; i < n; ++i)
           {
@@ -626,9 +634,19 @@ namespace ember
                         const dealii::Quadrature<dim> &points,
                         ShapeData<dim> &                data) const
   {
+    reinit(cell, points, data, nullptr);
+  }
+
+  template <int dim>
+  void
+  CRKBasis<dim>::reinit(const cell_iterator &            cell,
+                        const dealii::Quadrature<dim> &points,
+                        ShapeData<dim> &                data,
+                        const KernelCuts<dim> *         cuts) const
+  {
     auto &values = other_values.get(points);
     values.reinit(cell);
-    evaluate(cell, values, data);
+    evaluate(cell, values, data, nullptr, cuts);
     data.normals.clear();
   }
 

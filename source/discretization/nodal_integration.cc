@@ -11,11 +11,13 @@
 
 #include <ember/base/input_error.h>
 #include <ember/discretization/crk_basis.h>
+#include <ember/discretization/kernel_cuts.h>
 #include <ember/discretization/nodal_integration.h>
 #include <ember/discretization/shape_cache.h>
 #include <ember/geometry/domain.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -29,12 +31,19 @@ namespace ember
                                           const Domain<dim> &      domain,
                                           const std::vector<bool> &needs_point,
                                           const Rule               rule,
-                                          const bool               keep_hessians)
+                                          const bool               keep_hessians,
+                                          const KernelCuts<dim> *  cuts,
+                                          const NodalIntegration * layout)
     : basis(basis)
     , gauss(gauss)
     , domain(domain)
     , rule(rule)
+    , cuts(cuts)
+    , layout(layout)
   {
+    if (cuts != nullptr && rule != Rule::conforming)
+      throw InputError("cut kernels need Discretization/CRK/Integration = scni (snni's correction would need "
+                       "the crack faces' boundary integrals)");
     const auto &   tria = domain.triangulation();
     const MPI_Comm comm = domain.communicator();
     cells.resize(tria.n_active_cells());
@@ -47,6 +56,8 @@ namespace ember
         evaluate_points(assign_particles(located, needs_point), keep_hessians);
         if (rule == Rule::conforming)
           smooth_over_nodal_domains(located.point_rank);
+        if (cuts != nullptr)
+          clear_cut_points();
       }
     catch (const std::exception &e)
       {
@@ -69,6 +80,7 @@ namespace ember
       throw RunError("nodal integration: " + std::to_string(n_points) + " points for " +
                      std::to_string(basis.n_dofs()) + " particles (each must have exactly one)");
     largest_correction = dealii::Utilities::MPI::max(largest_correction, comm);
+    this->layout       = nullptr;
   }
 
   template <int dim>
@@ -216,20 +228,36 @@ namespace ember
     const auto &       mapping = dealii::StaticMappingQ1<dim>::mapping;
     const unsigned int np      = assigned.size();
     const double       delta   = 1e-4 * cell->minimum_vertex_distance();
+    // A failed (cut) particle's point lies in its own hole, which no kernel
+    // reaches: it is not evaluated, and its rows stay empty.
+    std::vector<unsigned int> evaluated; // the points evaluated, in order
+    for (unsigned int q = 0; q < np; ++q)
+      if (cuts == nullptr || !cuts->contains(assigned[q].particle))
+        evaluated.push_back(q);
+    const unsigned int              ne = evaluated.size();
     std::vector<dealii::Point<dim>> unit;
-    for (const Assigned &a : assigned)
-      unit.push_back(a.unit);
+    for (const unsigned int q : evaluated)
+      unit.push_back(assigned[q].unit);
     if (keep_hessians)
-      for (const Assigned &a : assigned)
+      for (const unsigned int q : evaluated)
         for (unsigned int d = 0; d < dim; ++d)
           for (const double sign : {1.0, -1.0})
             {
-              dealii::Point<dim> x = cloud.position(a.particle);
+              dealii::Point<dim> x = cloud.position(assigned[q].particle);
               x[d] += sign * delta;
               unit.push_back(mapping.transform_real_to_unit_cell(cell, x));
             }
     ShapeData<dim> raw;
-    basis.reinit(cell, dealii::Quadrature<dim>(unit, std::vector<double>(unit.size(), 1.0)), raw);
+    if (ne > 0)
+      basis.reinit(cell, dealii::Quadrature<dim>(unit, std::vector<double>(unit.size(), 1.0)), raw, cuts);
+    else
+      {
+        // Every point of the cell is cut: its unknowns are the Gauss data's, reaching none of them.
+        const ShapeData<dim> &cell_data = gauss.cell(cell);
+        raw.resize(cell_data.n_dofs(), 0);
+        raw.dof_indices  = cell_data.dof_indices;
+        raw.length_scale = cell_data.length_scale;
+      }
 
     NodalCell &        nodal = cells[cell->active_cell_index()];
     ShapeData<dim> &   data  = nodal.data;
@@ -238,44 +266,115 @@ namespace ember
     data.dof_indices  = raw.dof_indices;
     data.length_scale = raw.length_scale;
     nodal.moments.resize(np);
+    nodal.particle_values.reinit(n, np);
+    nodal.n_values = n;
     if (keep_hessians)
       nodal.hessians.reinit(n, np);
-    for (unsigned int q = 0; q < np; ++q)
+    for (unsigned int q = 0, e = 0; q < np; ++q)
       {
         const unsigned int        I = assigned[q].particle;
         const dealii::Point<dim> &x = cloud.position(I);
         nodal.particle.push_back(I);
-        if (raw.points[q].distance(x) > 1e-9 * cell->minimum_vertex_distance())
-          {
-            std::ostringstream s;
-            s << "nodal integration: the cell's mapping puts particle " << I << " at (" << raw.points[q]
-              << ") instead of (" << x << "); curved cells need Discretization/CRK/Integration = vci";
-            throw RunError(s.str());
-          }
         data.points[q]   = x;
         data.mesh_JxW[q] = cloud.volume(I);
         data.JxW[q]      = cloud.volume(I) * domain.measure_weight(x);
         nodal.moments[q] = data.JxW[q] * cloud.spacing(I) * cloud.spacing(I) / 12;
+        if (e == ne || evaluated[e] != q)
+          continue; // cut
+        const unsigned int r = e++; // its place among the evaluated points
+        if (raw.points[r].distance(x) > 1e-9 * cell->minimum_vertex_distance())
+          {
+            std::ostringstream s;
+            s << "nodal integration: the cell's mapping puts particle " << I << " at (" << raw.points[r]
+              << ") instead of (" << x << "); curved cells need Discretization/CRK/Integration = vci";
+            throw RunError(s.str());
+          }
         for (unsigned int i = 0; i < n; ++i)
           {
-            data.values(i, q)    = raw.values(i, q);
-            data.gradients(i, q) = raw.gradients(i, q);
+            data.values(i, q)            = raw.values(i, r);
+            data.gradients(i, q)         = raw.gradients(i, r);
+            nodal.particle_values(i, q) = raw.values(i, r);
           }
         if (!keep_hessians)
           continue;
+        // Near a cut, a window cut between the particle and a difference
+        // point changes every shape function there (through the moment
+        // matrix): that side's difference is no second derivative, and the
+        // other side's (one-sided) is taken instead, or none.
+        std::array<bool, dim> forward, backward;
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            dealii::Point<dim> x_plus = x, x_minus = x;
+            x_plus[d] += delta;
+            x_minus[d] -= delta;
+            forward[d]  = cuts == nullptr || same_windows(raw.dof_indices, x, x_plus);
+            backward[d] = cuts == nullptr || same_windows(raw.dof_indices, x, x_minus);
+          }
         for (unsigned int i = 0; i < n; ++i)
           {
             dealii::Tensor<2, dim> h;
             for (unsigned int d = 0; d < dim; ++d)
               {
-                const unsigned int plus = np + (q * dim + d) * 2;
-                const auto         diff = (raw.gradients(i, plus) - raw.gradients(i, plus + 1)) / (2 * delta);
+                const unsigned int     plus = ne + (r * dim + d) * 2;
+                dealii::Tensor<1, dim> diff;
+                if (forward[d] && backward[d])
+                  diff = (raw.gradients(i, plus) - raw.gradients(i, plus + 1)) / (2 * delta);
+                else if (forward[d])
+                  diff = (raw.gradients(i, plus) - raw.gradients(i, r)) / delta;
+                else if (backward[d])
+                  diff = (raw.gradients(i, r) - raw.gradients(i, plus + 1)) / delta;
                 for (unsigned int c = 0; c < dim; ++c)
                   h[c][d] = diff[c];
               }
             nodal.hessians(i, q) = 0.5 * (h + dealii::transpose(h));
           }
       }
+  }
+
+  template <int dim>
+  bool
+  NodalIntegration<dim>::same_windows(const std::vector<dealii::types::global_dof_index> &particles,
+                                      const dealii::Point<dim> &                          a,
+                                      const dealii::Point<dim> &                          b) const
+  {
+    for (const auto I : particles)
+      {
+        const dealii::Point<dim> &X = basis.particles().position(I);
+        if (cuts->blocks(X, a) != cuts->blocks(X, b))
+          return false;
+      }
+    return true;
+  }
+
+  template <int dim>
+  void
+  NodalIntegration<dim>::clear_cut_points()
+  {
+    for (auto &nodal : cells)
+      for (unsigned int q = 0; q < nodal.particle.size(); ++q)
+        if (cuts->contains(nodal.particle[q]))
+          for (unsigned int i = 0; i < nodal.data.n_dofs(); ++i)
+            {
+              nodal.data.values(i, q)    = 0;
+              nodal.data.gradients(i, q) = dealii::Tensor<1, dim>();
+              if (nodal.hessians.n_elements() > 0)
+                nodal.hessians(i, q) = dealii::Tensor<2, dim>();
+            }
+  }
+
+  template <int dim>
+  double
+  NodalIntegration<dim>::particle_value(const cell_iterator &cell, const unsigned int i, const unsigned int q) const
+  {
+    const NodalCell &nodal = cells[cell->active_cell_index()];
+    return i < nodal.n_values ? nodal.particle_values(i, q) : 0.0;
+  }
+
+  template <int dim>
+  unsigned int
+  NodalIntegration<dim>::particle(const cell_iterator &cell, const unsigned int q) const
+  {
+    return cells[cell->active_cell_index()].particle[q];
   }
 
   template <int dim>

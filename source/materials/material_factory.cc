@@ -5,6 +5,7 @@
 #include <ember/base/patterns.h>
 #include <ember/base/scene.h>
 #include <ember/materials/drucker_prager.h>
+#include <ember/materials/ductile_failure.h>
 #include <ember/materials/j2_plasticity.h>
 #include <ember/materials/material_model.h>
 #include <ember/materials/neo_hookean.h>
@@ -13,6 +14,7 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <sstream>
 
 namespace ember
 {
@@ -71,10 +73,70 @@ namespace ember
                       "Perzyna viscosity eta (Pa s): overstress = eta * plastic multiplier rate; 0 is "
                       "rate-independent plasticity; >= 0.");
     prm.leave_subsection();
+
+    declare_failure_parameters(prm);
+  }
+
+  void
+  declare_failure_parameters(dealii::ParameterHandler &prm)
+  {
+    using namespace dealii::Patterns;
+    prm.enter_subsection("Failure");
+    prm.declare_entry("Model",
+                      "none",
+                      Selection("none|equivalent plastic strain|johnson-cook"),
+                      "none: the material never fails; equivalent plastic strain: a point fails when its "
+                      "equivalent plastic strain reaches the Failure strain; johnson-cook: when the damage "
+                      "D = sum d eps_p / eps_f(triaxiality, rate, temperature) of Johnson and Cook (1985) "
+                      "reaches 1. A failed point carries no shear and no tension, only pressure "
+                      "(doc/mechanics.md, \"Failure\"). Needs a plastic Material/Model.");
+    prm.declare_entry("Failure strain", "1", ember::Patterns::Positive(), "Equivalent plastic strain to failure (equivalent plastic strain); must be positive.");
+    // Defaults: OFHC copper of Johnson & Cook, Eng. Fract. Mech. 21 (1985) 31, table 2.
+    prm.declare_entry("D1", "0.54", Double(), "Johnson-Cook: eps_f = (D1 + D2 exp(D3 eta)) (1 + D4 ln epsdot*) (1 + D5 T*).");
+    prm.declare_entry("D2", "4.89", Double(), "Johnson-Cook: the triaxiality term's amplitude.");
+    prm.declare_entry("D3", "-3.03", Double(), "Johnson-Cook: the triaxiality term's exponent (negative: tension fails first).");
+    prm.declare_entry("D4", "0.014", Double(), "Johnson-Cook: the strain-rate coefficient.");
+    prm.declare_entry("D5", "1.12", Double(), "Johnson-Cook: the temperature coefficient.");
+    prm.declare_entry("Reference strain rate", "1", ember::Patterns::Positive(), "epsdot_0 of epsdot* = max(epsdot_p / epsdot_0, 1) (1/s); must be positive.");
+    prm.declare_entry("Reference temperature", "293", ember::Patterns::Positive(), "T_ref of T* (K); must be positive.");
+    prm.declare_entry("Melting temperature", "1356", ember::Patterns::Positive(), "T_melt of T* (K); must exceed the reference temperature.");
+    prm.leave_subsection();
   }
 
   namespace
   {
+    /** The failure strain of @p section/Failure (Model not none), every constant checked. */
+    FailureStrain
+    read_failure_strain(const Scene &scene, const std::string &section)
+    {
+      const std::string failure = section + "/Failure";
+      FailureStrain     strain;
+      if (scene.get(failure + "/Model") == "equivalent plastic strain")
+        {
+          strain.D1 = scene.get_positive_double(failure + "/Failure strain");
+          strain.D2 = strain.D4 = strain.D5 = 0;
+          return strain;
+        }
+      for (auto [name, value] : {std::pair{"D1", &strain.D1}, {"D2", &strain.D2}, {"D3", &strain.D3},
+                                 {"D4", &strain.D4}, {"D5", &strain.D5}})
+        *value = scene.get_double(failure + "/" + name);
+      strain.reference_strain_rate = scene.get_positive_double(failure + "/Reference strain rate");
+      strain.reference_temperature = scene.get_positive_double(failure + "/Reference temperature");
+      strain.melting_temperature   = scene.get_double(failure + "/Melting temperature");
+      if (!(strain.melting_temperature > strain.reference_temperature))
+        scene.fail(failure + "/Melting temperature", "must exceed the reference temperature");
+      // The strain to failure must stay positive over every triaxiality a point can see.
+      for (const double eta : {-1.0 / 3, 0.0, 1.0 / 3, 2.0 / 3, 1.0, 2.0})
+        if (!(strain(eta, strain.reference_strain_rate, strain.reference_temperature) > 0))
+          {
+            std::ostringstream what;
+            what << "D1 + D2 exp(D3 eta) is not positive at the triaxiality eta = " << eta
+                 << ": the strain to failure must be positive from -1/3 to 2";
+            scene.fail(failure + "/D1", what.str());
+          }
+      return strain;
+    }
+
     ElasticConstants
     read_elastic_constants(const Scene &scene, const std::string &section)
     {
@@ -183,6 +245,14 @@ namespace ember
   std::unique_ptr<MaterialModel>
   create_material(const Scene &scene, const std::string &section, const double density)
   {
-    return create_material_model(scene.get(section + "/Model"), scene, section, density);
+    auto model = create_material_model(scene.get(section + "/Model"), scene, section, density);
+    if (scene.get(section + "/Failure/Model") == "none")
+      return model;
+    if (model->plastic_strain_index() < 0)
+      scene.fail(section + "/Failure/Model",
+                 "damage grows with plastic strain, which the " + model->name() +
+                   " model has none of (choose a plastic Material/Model)");
+    return std::make_unique<DuctileFailure>(
+      std::move(model), read_failure_strain(scene, section), scene.get(section + "/Failure/Model"));
   }
 } // namespace ember

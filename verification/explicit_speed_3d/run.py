@@ -146,12 +146,12 @@ def main():
         return 0
 
     rows = []
-    timed = ("fe", "fe one point", "crk gauss 27", "crk vci 8", "crk vci 1", "crk scni")
+    timed = ("fe", "fe one point", "crk gauss 27", "crk vci 8", "crk vci 1", "crk scni", "crk scni 1")
     for method in timed:
         rows.append(timed_run(args, "cylinder 801", BAR, method, args.end_time, 1))
     for method in timed:
         rows.append(timed_run(args, "quarter 5002", QUARTER, method, args.quarter_end_time, 1))
-    for method in ("fe", "fe one point", "crk vci 8", "crk vci 1", "crk scni"):
+    for method in ("fe", "fe one point", "crk vci 8", "crk vci 1", "crk scni", "crk scni 1"):
         rows.append(timed_run(args, "quarter 5002", QUARTER, method, args.quarter_end_time, 2))
     patches = {method: patch_error(args, method) for method in METHODS}
     write_results(rows, patches, time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime()))

@@ -21,6 +21,8 @@
 namespace ember
 {
   class Scene;
+  template <int dim>
+  class KernelCuts;
 
   /**
    * Conforming reproducing kernel particles as a Basis: the unknowns are the
@@ -62,6 +64,12 @@ namespace ember
            ShapeData<dim> &                data) const override;
     void
     reinit_face(const cell_iterator &cell, unsigned int face_no, ShapeData<dim> &data) const override;
+    /** The shape data at @p quadrature with the windows cut by failed particles' nodal domains (@p cuts may be null). */
+    void
+    reinit(const cell_iterator &            cell,
+           const dealii::Quadrature<dim> &quadrature,
+           ShapeData<dim> &                data,
+           const KernelCuts<dim> *         cuts) const;
 
     bool
     interpolates() const override;
@@ -158,13 +166,14 @@ namespace ember
     /**
      * Fill @p data at the points of @p values (reinit'ed on @p cell), and,
      * when @p windows is given, the windows phi_I there (what VCI weighs its
-     * identities with).
+     * identities with); windows behind a cut (@p cuts) are zero.
      */
     void
     evaluate(const cell_iterator &            cell,
              const dealii::FEValuesBase<dim> &values,
              ShapeData<dim> &                 data,
-             dealii::Table<2, double> *       windows = nullptr) const;
+             dealii::Table<2, double> *       windows = nullptr,
+             const KernelCuts<dim> *          cuts    = nullptr) const;
 
     /** Graph distances of the cell's vertices to its candidates, vertex after vertex. */
     std::vector<double>
@@ -175,7 +184,8 @@ namespace ember
                    const dealii::FEValuesBase<dim> &values,
                    unsigned int                     q,
                    const std::vector<double> &      vertex_distance,
-                   std::vector<rk::Neighbor<dim>> & neighbors) const;
+                   std::vector<rk::Neighbor<dim>> & neighbors,
+                   const KernelCuts<dim> *          cuts) const;
     /** RunError when the moment matrix at @p x is singular or ill-conditioned. */
     void
     check_moment_matrix(double rcond, const dealii::Point<dim> &x) const;

@@ -20,6 +20,8 @@ namespace ember
   class ShapeCache;
   template <int dim>
   class Domain;
+  template <int dim>
+  class KernelCuts;
   namespace internal
   {
     template <int dim>
@@ -82,14 +84,31 @@ namespace ember
     /**
      * @p needs_point by active cell index: owned cells that must receive at
      * least one point (RunError if none of their particles can serve).
+     * With @p cuts (scni only) the windows are cut by failed particles'
+     * nodal domains, and a failed particle's own point reaches no unknown
+     * (its F stays the identity, its stress zero). With @p layout (the
+     * integration this one replaces) every cell keeps that one's list of
+     * unknowns, in its order, so that what indexes into it stays valid.
      */
     NodalIntegration(const CRKBasis<dim> &    basis,
                      const ShapeCache<dim> &  gauss,
                      const Domain<dim> &      domain,
                      const std::vector<bool> &needs_point,
                      Rule                     rule,
-                     bool                     keep_hessians);
+                     bool                     keep_hessians,
+                     const KernelCuts<dim> *  cuts   = nullptr,
+                     const NodalIntegration * layout = nullptr);
 
+    /**
+     * Psi_i at the particle of point @p q of @p cell, i in the cell's list of
+     * unknowns: the plain value (on a body of revolution the cell data holds
+     * the hoop term's smoothed one instead).
+     */
+    double
+    particle_value(const cell_iterator &cell, unsigned int i, unsigned int q) const;
+    /** The particle whose point is point @p q of @p cell. */
+    unsigned int
+    particle(const cell_iterator &cell, unsigned int q) const;
     /** The shape data of @p cell at its particles' points (the unknowns are those of its Gauss data). */
     const ShapeData<dim> &
     cell(const cell_iterator &cell) const;
@@ -125,6 +144,9 @@ namespace ember
     {
       ShapeData<dim>                          data;
       PointMajorTable<dealii::Tensor<2, dim>> hessians;
+      /** Psi_i at the particle, before any smoothing (the first n_values unknowns; the rest are zero there). */
+      PointMajorTable<double> particle_values;
+      unsigned int            n_values = 0;
       std::vector<double>                     moments;
       /** The particle of each point; with scni also the particle at each vertex. */
       std::vector<unsigned int> particle, vertex_particle;
@@ -174,11 +196,22 @@ namespace ember
     /** The smoothed rows of the complete @p nodal_domains of this rank's points, into their cells. */
     void
     take_smoothed_rows(const std::map<unsigned int, internal::NodalDomainSums<dim>> &nodal_domains);
+    /** Whether every one of @p particles has its window cut at @p a exactly when at @p b. */
+    bool
+    same_windows(const std::vector<dealii::types::global_dof_index> &particles,
+                 const dealii::Point<dim> &                          a,
+                 const dealii::Point<dim> &                          b) const;
+    /** Empty the rows of the points of failed (cut) particles: they reach no unknown. */
+    void
+    clear_cut_points();
 
     const CRKBasis<dim> &   basis;
     const ShapeCache<dim> & gauss;
     const Domain<dim> &     domain;
     Rule                    rule;
+    const KernelCuts<dim> * cuts;
+    /** The integration whose cells' unknown lists this one keeps (during construction only). */
+    const NodalIntegration *layout;
     std::vector<NodalCell>  cells;
     std::vector<unsigned int> counts;
     dealii::IndexSet          relevant;

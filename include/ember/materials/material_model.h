@@ -87,6 +87,20 @@ namespace ember
     {
       return -1;
     }
+
+    /** Index of the damage (0 virgin, 1 failed) in the state, or -1 (models that do not fail). */
+    virtual int
+    damage_index() const
+    {
+      return -1;
+    }
+
+    /** Whether the point whose history is @p state has failed (carries no shear and no tension). */
+    virtual bool
+    failed(const double * /*state*/) const
+    {
+      return false;
+    }
   };
 
   /**
@@ -96,6 +110,10 @@ namespace ember
    */
   void
   declare_mechanical_model_parameters(dealii::ParameterHandler &prm);
+
+  /** The Failure subsection (which failure law, its constants) in the current subsection. */
+  void
+  declare_failure_parameters(dealii::ParameterHandler &prm);
 
   /**
    * The model the scene names at @p section/Model, of reference density

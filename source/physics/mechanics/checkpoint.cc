@@ -1,6 +1,7 @@
 // What explicit dynamics keeps in a checkpoint, and how it reads it back.
 
 #include <ember/io/state_archive.h>
+#include <ember/base/input_error.h>
 #include <ember/physics/mechanics/mechanics.h>
 
 #include <algorithm>
@@ -83,6 +84,11 @@ namespace ember
   void
   Mechanics<dim>::load_state(const StateArchive &archive)
   {
+    // The cut nodal domains and the points' reference corrections are not
+    // in the checkpoint yet: a restart would silently heal every crack.
+    if (cuts)
+      throw InputError("Mechanics/Separation = cut kernels: a restart cannot restore the cut kernels yet "
+                       "(run the scene from its start)");
     const std::string key = name() + "/";
     for (const auto &[entry, values] : checkpointed_vectors(*this))
       archive.get_values(key + entry, *values);

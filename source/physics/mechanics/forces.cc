@@ -5,6 +5,7 @@
 
 #include <ember/base/input_error.h>
 #include <ember/discretization/discretization.h>
+#include <ember/discretization/kernel_cuts.h>
 #include <ember/discretization/nodal_integration.h>
 #include <ember/geometry/domain.h>
 #include <ember/physics/mechanics/mechanics.h>
@@ -54,6 +55,10 @@ namespace ember
             continue;
           limit_stable_step(data, s, totals);
           add_bulk_viscosity(cell, dt, s, totals);
+          if (cuts)
+            // The material's P is dW/d(F K); the force needs dW/dF = P K^T.
+            for (unsigned int q = 0; q < s.P.size(); ++q)
+              s.P[q] = s.P[q] * dealii::transpose(correction(cell, q));
           add_internal_force(cell, data, s);
           if (nodal_stabilization)
             {
@@ -76,21 +81,16 @@ namespace ember
   }
 
   template <int dim>
-  bool
-  Mechanics<dim>::cell_kinematics(const cell_iterator & cell,
-                                  const ShapeData<dim> &data,
-                                  CellState &           s,
-                                  ForceTotals &         totals) const
+  void
+  Mechanics<dim>::uncorrected_kinematics(const cell_iterator &cell, const ShapeData<dim> &data, CellState &s) const
   {
-    ForceProfile::Scope scope(profile, ForceProfile::kinematics);
-    const unsigned int  n         = data.n_dofs();
-    const unsigned int  nq        = data.n_points();
-    const auto &        positions = cell_relevant[cell->active_cell_index()];
+    const unsigned int n         = data.n_dofs();
+    const unsigned int nq        = data.n_points();
+    const auto &       positions = cell_relevant[cell->active_cell_index()];
     s.u.resize(n);
     for (unsigned int i = 0; i < n; ++i)
       for (unsigned int c = 0; c < dim; ++c)
         s.u[i][c] = relevant_u[c][positions[i]];
-    // F at the points; a fold (J <= 0) or a NaN ends the run.
     const bool axisymmetric = geometry == MechanicsGeometry::axisymmetric;
     s.F.resize(nq);
     s.W.resize(nq);
@@ -117,8 +117,26 @@ namespace ember
         if (axisymmetric)
           for (unsigned int k = 0; k < at.size; ++k)
             u_r += s.u[at.local[k]][0] * at.value[k];
-        s.F[q]         = embedded_deformation_gradient<dim>(geometry, grad_u, u_r, data.points[q][0]);
-        s.W[q]         = data.JxW[q];
+        s.F[q] = embedded_deformation_gradient<dim>(geometry, grad_u, u_r, data.points[q][0]);
+        s.W[q] = data.JxW[q];
+      }
+  }
+
+  template <int dim>
+  bool
+  Mechanics<dim>::cell_kinematics(const cell_iterator & cell,
+                                  const ShapeData<dim> &data,
+                                  CellState &           s,
+                                  ForceTotals &         totals) const
+  {
+    ForceProfile::Scope scope(profile, ForceProfile::kinematics);
+    uncorrected_kinematics(cell, data, s);
+    // After a cut the material sees F K (separation.cc); F at the points;
+    // a fold (J <= 0) or a NaN ends the run.
+    for (unsigned int q = 0; q < data.n_points(); ++q)
+      {
+        if (cuts)
+          s.F[q] = s.F[q] * correction(cell, q);
         const double J = dealii::determinant(s.F[q]);
         if (!(J > 0) || !std::isfinite(J))
           totals.failure =
@@ -133,6 +151,18 @@ namespace ember
       s.F_material = s.F;
     s.h = cell_size[cell->active_cell_index()];
     return true;
+  }
+
+  template <int dim>
+  dealii::Tensor<2, 3>
+  Mechanics<dim>::correction(const cell_iterator &cell, const unsigned int q) const
+  {
+    const double *       stored = cut_correction.at(cell, q);
+    dealii::Tensor<2, 3> K;
+    for (unsigned int i = 0; i < 3; ++i)
+      for (unsigned int j = 0; j < 3; ++j)
+        K[i][j] = stored[3 * i + j];
+    return K;
   }
 
   template <int dim>
@@ -151,6 +181,11 @@ namespace ember
     for (unsigned int q = 0; q < nq; ++q)
       {
         MechanicsPoint & point = points.at(cell, q);
+        if (cuts && cuts->contains(nodal->particle(cell, q)))
+          {
+            free_particle_point(point, s, q, totals);
+            continue;
+          }
         MaterialResponse response;
         try
           {
@@ -186,6 +221,21 @@ namespace ember
       MeanDilatation::effective_stresses(
         s.F, s.F_material, s.W, geometry == MechanicsGeometry::plane_strain ? 2 : 3, s.P);
     return true;
+  }
+
+  template <int dim>
+  void
+  Mechanics<dim>::free_particle_point(MechanicsPoint &point, CellState &s, const unsigned int q, ForceTotals &totals) const
+  {
+    // A cut particle's point reaches no unknown: it carries no stress, and
+    // the energy it stored when it was cut (none, if it failed) is released
+    // as dissipation, so the account still closes.
+    point.dissipated_energy_density += point.stored_energy_density;
+    point.stored_energy_density = 0;
+    s.P[q]                      = dealii::Tensor<2, 3>();
+    s.point_wave_speed[q]       = std::sqrt(reference_modulus / material->density());
+    s.plastic_increment[q]      = 0;
+    totals.dissipated += s.W[q] * point.dissipated_energy_density;
   }
 
   template <int dim>
@@ -707,6 +757,9 @@ namespace ember
   template bool Mechanics<dim>::update_material(const cell_iterator &, const ShapeData<dim> &, double,         \
                                                 CellState &, ForceTotals &);                                   \
   template void Mechanics<dim>::add_bulk_viscosity(const cell_iterator &, double, CellState &, ForceTotals &);  \
+  template void Mechanics<dim>::free_particle_point(MechanicsPoint &, CellState &, unsigned int, ForceTotals &) const; \
+  template void Mechanics<dim>::uncorrected_kinematics(const cell_iterator &, const ShapeData<dim> &, CellState &) const; \
+  template dealii::Tensor<2, 3> Mechanics<dim>::correction(const cell_iterator &, unsigned int) const; \
   template void Mechanics<dim>::add_bulk_viscosity_of(const cell_iterator &, unsigned int, unsigned int, double, \
                                                       CellState &, ForceTotals &);                               \
   template void Mechanics<dim>::limit_stable_step(const ShapeData<dim> &, CellState &, ForceTotals &) const; \

@@ -9,6 +9,7 @@
 #include <ember/base/scene.h>
 #include <ember/discretization/crk_basis.h>
 #include <ember/discretization/discretization.h>
+#include <ember/discretization/kernel_cuts.h>
 #include <ember/discretization/nodal_integration.h>
 #include <ember/fields/field_store.h>
 #include <ember/fields/thermal_field.h>
@@ -125,6 +126,18 @@ namespace ember
                         "Stop the run when the stable sub-step falls below this fraction of the "
                         "initial one (elements crushed so far that the run would not end); in [0, 1), "
                         "0: never.");
+      prm.declare_entry("Separation",
+                        "none",
+                        Selection("none|cut kernels"),
+                        "none: failed points (Material/Failure) stop carrying load, the kernels still "
+                        "reach across them; cut kernels: a failed particle's nodal domain is cut out of "
+                        "every window, so that no force crosses a line of failed particles and the body "
+                        "breaks into pieces (CRK with scni, two dimensions; doc/mechanics.md, \"Separation\").");
+      prm.declare_entry("Separation interval",
+                        "10",
+                        Integer(1),
+                        "With cut kernels: sub-steps between looks for newly failed particles (each look "
+                        "that finds some rebuilds the nodal integration).");
       prm.declare_entry("Energy error limit",
                         "0.05",
                         Double(0),
@@ -399,7 +412,7 @@ namespace ember
   Mechanics<dim>::relevant_dofs() const
   {
     // A nodal domain can reach unknowns beyond the basis' relevant ones.
-    return nodal ? nodal->relevant_unknowns() : basis().locally_relevant_dofs();
+    return nodal ? ghosted_unknowns : basis().locally_relevant_dofs();
   }
 
   template <int dim>
@@ -429,6 +442,7 @@ namespace ember
     strong_boundaries = method == "strong" || (method == "automatic" && basis().interpolates());
 
     setup_nodal_integration();
+    setup_separation();
     allocate_state();
     compute_reference_modulus();
     setup_hourglass_control();
@@ -471,6 +485,8 @@ namespace ember
                         NodalIntegration<dim>::Rule::corrected;
     nodal = std::make_unique<NodalIntegration<dim>>(
       *crk, context.discretization.shapes(), context.domain, needs_point, rule, nodal_stabilization);
+    cells_needing_points = needs_point;
+    ghosted_unknowns     = nodal->relevant_unknowns();
     context.log << "  mechanics: " << nodal->description() << ", "
                 << (nodal_stabilization ? "natural stabilization" : "no stabilization")
                 << (use_mean_dilatation ? "; no mean dilatation (one point a particle has no cell to average over)" :
@@ -535,20 +551,11 @@ namespace ember
         relevant_boundary_force[c].assign(relevant_indices.size(), 0.0);
       }
 
-    // Where each cell's unknowns sit among the relevant ones: the force loop
-    // gathers the displacement from there without touching PETSc.
-    cell_relevant.assign(tria.n_active_cells(), {});
     cell_size.assign(tria.n_active_cells(), 0.0);
-    point_supports.assign(tria.n_active_cells(), {});
     for (const auto &cell : tria.active_cell_iterators())
       if (cell->is_locally_owned())
-        {
-          for (const auto i : cell_shape(cell).dof_indices)
-            cell_relevant[cell->active_cell_index()].push_back(relevant_dofs().index_within_set(i));
-          cell_size[cell->active_cell_index()] = cell->minimum_vertex_distance();
-          point_supports[cell->active_cell_index()].reinit(cell_shape(cell),
-                                                           nodal ? nodal->hessians(cell) : nullptr);
-        }
+        cell_size[cell->active_cell_index()] = cell->minimum_vertex_distance();
+    index_cell_unknowns();
 
     if (nodal)
       {
@@ -927,6 +934,8 @@ namespace ember
           calibrate_stable_step(last_spacing_bound);
         const unsigned int n         = static_cast<unsigned int>(std::ceil(remaining / stable_step - 1e-9));
         substep(remaining / std::max(n, 1u));
+        if (cuts && ++substeps_since_separation >= separation_interval)
+          cut_failed_particles();
       }
     time_now       = end;
     energy.kinetic = kinetic_energy();

@@ -5,6 +5,7 @@
 #include <deal.II/base/quadrature_lib.h>
 
 #include <ember/discretization/discretization.h>
+#include <ember/discretization/kernel_cuts.h>
 #include <ember/geometry/domain.h>
 #include <ember/io/probes.h>
 #include <ember/physics/mechanics/mechanics.h>
@@ -32,13 +33,23 @@ namespace ember
         velocity_output[c] = owned_work_vector[c];
         basis().add_to_output(data_out, velocity_output[c], std::string("velocity_") + component_names[c]);
       }
-    // The largest equivalent plastic strain of each cell's points, as cell data.
+    // The largest equivalent plastic strain (and damage, for a material that
+    // fails) of each cell's points, as cell data.
+    const int damage = material->damage_index();
     cell_plastic_strain.reinit(context.domain.triangulation().n_active_cells());
+    cell_damage.reinit(damage >= 0 ? context.domain.triangulation().n_active_cells() : 0);
     for (const auto &cell : context.domain.triangulation().active_cell_iterators())
       if (cell->is_locally_owned())
-        for (unsigned int q = 0; q < basis().cell_quadrature().size(); ++q)
-          cell_plastic_strain[cell->active_cell_index()] =
-            std::max<float>(cell_plastic_strain[cell->active_cell_index()], points.at(cell, q).equivalent_plastic_strain);
+        for (unsigned int q = 0; q < cell_shape(cell).n_points(); ++q)
+          {
+            const unsigned int index = cell->active_cell_index();
+            cell_plastic_strain[index] =
+              std::max<float>(cell_plastic_strain[index], points.at(cell, q).equivalent_plastic_strain);
+            if (damage >= 0)
+              cell_damage[index] = std::max<float>(cell_damage[index], material_state.at(cell, q)[damage]);
+          }
+    if (damage >= 0)
+      data_out.add_data_vector(cell_damage, "damage", dealii::DataOut<dim>::type_cell_data);
     data_out.add_data_vector(cell_plastic_strain, "plastic_strain", dealii::DataOut<dim>::type_cell_data);
   }
 
@@ -232,6 +243,13 @@ namespace ember
             }
         }
     results["max_point_temperature"] = dealii::Utilities::MPI::max(T_max, comm);
+    if (material->damage_index() >= 0)
+      results["failed_points"] = static_cast<unsigned long>(count_failed_points());
+    if (cuts)
+      {
+        results["kernel_cuts"] = n_kernel_cuts;
+        write_fragments(results);
+      }
     results["viscous_dissipation"]   = dealii::Utilities::MPI::sum(viscous, comm);
     if (!impact_face_ids.empty())
       {
@@ -251,6 +269,18 @@ namespace ember
       }
   }
 
+  template <int dim>
+  unsigned int
+  Mechanics<dim>::count_failed_points() const
+  {
+    unsigned int failed = 0;
+    for (const auto &cell : context.domain.triangulation().active_cell_iterators())
+      if (cell->is_locally_owned())
+        for (unsigned int q = 0; q < cell_shape(cell).n_points(); ++q)
+          failed += material->failed(material_state.at(cell, q)) ? 1 : 0;
+    return dealii::Utilities::MPI::sum(failed, context.domain.communicator());
+  }
+
 #define EMBER_INSTANTIATE_OUTPUT(dim)                                                                            \
   template void Mechanics<dim>::add_output(dealii::DataOut<dim> &) const;                                        \
   template void Mechanics<dim>::add_particle_fields(NamedCoefficients &) const;                                 \
@@ -259,7 +289,8 @@ namespace ember
   template std::pair<dealii::Point<dim>, dealii::Tensor<1, dim>> Mechanics<dim>::boundary_plane(                 \
     dealii::types::boundary_id) const;                                                                            \
   template std::vector<MonitoredValue> Mechanics<dim>::monitored_values(const Probes<dim> *) const; \
-  template void Mechanics<dim>::write_results(JsonValue &) const;
+  template void Mechanics<dim>::write_results(JsonValue &) const;                                                 \
+  template unsigned int Mechanics<dim>::count_failed_points() const;
 
   EMBER_INSTANTIATE_OUTPUT(2)
   EMBER_INSTANTIATE_OUTPUT(3)

@@ -30,6 +30,8 @@ namespace ember
   class ThermalField;
   template <int dim>
   class NodalIntegration;
+  template <int dim>
+  class KernelCuts;
 
   /**
    * Explicit total-Lagrangian dynamics of a solid (doc/mechanics.md):
@@ -187,6 +189,16 @@ namespace ember
     std::unique_ptr<NodalIntegration<dim>> nodal;
     /** Whether nodal integration adds the natural stabilization (Discretization/CRK/Nodal stabilization). */
     bool nodal_stabilization = false;
+    /** Which owned cells must receive a point (Nitsche faces): kept to rebuild the nodal integration. */
+    std::vector<bool> cells_needing_points;
+    /** The unknowns the ghosted vectors hold: the nodal integration's at set-up (cuts only remove unknowns). */
+    dealii::IndexSet ghosted_unknowns;
+    /** Failed particles' nodal domains cut out of the kernels (Mechanics/Separation = cut kernels); null otherwise. */
+    std::unique_ptr<KernelCuts<dim>> cuts;
+    /** Sub-steps between looks for newly failed particles, and since the last look. */
+    unsigned int separation_interval = 0, substeps_since_separation = 0;
+    /** How often the kernels were cut (the time it took: the timer "mechanics: kernel cuts"). */
+    unsigned int n_kernel_cuts = 0;
     /** The hourglass control of FE cells integrated at one point; null otherwise. */
     std::unique_ptr<HourglassControl<dim>> hourglass;
     /** Coefficients C2 (quadratic) and C1 (linear) of the artificial bulk viscosity. */
@@ -247,7 +259,7 @@ namespace ember
     std::array<dealii::PETScWrappers::MPI::Vector, dim>         displacement;
     mutable std::array<dealii::PETScWrappers::MPI::Vector, dim> owned_work_vector;
     mutable std::array<dealii::PETScWrappers::MPI::Vector, dim> velocity_output;
-    mutable dealii::Vector<float>                               cell_plastic_strain;
+    mutable dealii::Vector<float>                               cell_plastic_strain, cell_damage;
     /** Force accumulators (owned), kept to avoid re-allocation every sub-step. */
     std::array<dealii::PETScWrappers::MPI::Vector, dim> internal_force, boundary_force;
     /** The forces of the rank's cells on its relevant unknowns, per component, before the sum over the ranks. */
@@ -279,6 +291,12 @@ namespace ember
      * (dim^3 values each) and the work it has stored.
      */
     QuadraturePointState stabilization_state;
+    /**
+     * With cut kernels, each point's reference correction K (3 x 3, row
+     * major): the material sees F K, which a cut keeps continuous although
+     * the supports change (separation.cc); identity until the first cut.
+     */
+    QuadraturePointState cut_correction;
     /** Everything else a point keeps. */
     QuadraturePointData<MechanicsPoint> points;
     /** Prescribed displacement at CRK boundary face points (penalty), by face and point. */
@@ -384,6 +402,12 @@ namespace ember
      */
     void
     compute_forces(double t, double dt);
+    /** The cell's displacement and F = I + Grad u at its points, as the supports give them. */
+    void
+    uncorrected_kinematics(const cell_iterator &cell, const ShapeData<dim> &data, CellState &s) const;
+    /** The reference correction K of point @p q of @p cell (cut kernels). */
+    dealii::Tensor<2, 3>
+    correction(const cell_iterator &cell, unsigned int q) const;
     /** The cell's displacement, F at its points and the F the material sees; false on a fold. */
     bool
     cell_kinematics(const cell_iterator &cell, const ShapeData<dim> &data, CellState &s, ForceTotals &totals) const;
@@ -391,6 +415,9 @@ namespace ember
     bool
     update_material(const cell_iterator &cell, const ShapeData<dim> &data, double dt, CellState &s,
                     ForceTotals &totals);
+    /** The point of a cut particle (Separation): no stress, its stored energy released. */
+    void
+    free_particle_point(MechanicsPoint &point, CellState &s, unsigned int q, ForceTotals &totals) const;
     /** The CFL step of each point, h0 times its smallest principal stretch over its wave speed. */
     void
     limit_stable_step(const ShapeData<dim> &data, CellState &s, ForceTotals &totals) const;
@@ -501,6 +528,40 @@ namespace ember
      */
     void
     deformed_extent(double &length, double &impact_radius) const;
+    /** Points whose material has failed (Material/Failure), over the ranks. */
+    unsigned int
+    count_failed_points() const;
+
+    // Separation (separation.cc).
+    /** Read Mechanics/Separation; with cut kernels check the scene can cut and build the empty cuts. */
+    void
+    setup_separation();
+    /** Where each cell's unknowns sit among the ghosted ones, and its points' compressed supports. */
+    void
+    index_cell_unknowns();
+    /** Cut the nodal domains of particles failed since the last look and rebuild the nodal integration. */
+    void
+    cut_failed_particles();
+    /** Re-solve the coefficients whose particles' shape values the cut changed: they keep u and v (@p before: the old integration). */
+    void
+    refit_coefficients(const NodalIntegration<dim> &before);
+    /** Each point's F (kinematic, before the correction K) at the current displacement, point after point. */
+    std::vector<dealii::Tensor<2, 3>>
+    kinematic_gradients();
+    /** K_new = F_new^-1 F_old K_old at every point: what the material sees stays F_old K_old across a cut. */
+    void
+    carry_cut_corrections(const std::vector<dealii::Tensor<2, 3>> &F_old, const std::vector<dealii::Tensor<2, 3>> &F_new);
+    /** The stabilization's last second derivatives set to the new supports', so that a cut adds no stress. */
+    void
+    rebase_stabilization();
+    /**
+     * The pieces the body has broken into: particles joined when a point's
+     * support reaches both (failed particles left out), with each piece's
+     * mass and the imbalance of its forces (results: fragments, free_particles,
+     * largest_fragment_mass_fraction, fragment_force_imbalance, fragment_masses).
+     */
+    void
+    write_fragments(JsonValue &results) const;
 
     /**
      * What a checkpoint keeps of @p self (a Mechanics, const or not), one

@@ -1,0 +1,82 @@
+#pragma once
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/point.h>
+#include <deal.II/grid/tria.h>
+
+#include <array>
+#include <map>
+#include <set>
+#include <vector>
+
+namespace ember
+{
+  /**
+   * The nodal domains of failed particles, cut out of the body for the
+   * kernels (doc/mechanics.md, "Separation"). A failed particle's nodal
+   * domain (the mesh quadrants at its vertex) becomes a hole: a window
+   * Psi_I is zero at x when the segment from particle I to x passes through
+   * the interior of a cut quadrant, so no kernel reaches across a line of
+   * failed particles and the pieces on either side share no unknown.
+   *
+   * Cutting keeps scni consistent: a smoothed gradient is a boundary integral
+   * of the shape functions, which reproduce linear fields wherever they are
+   * evaluated, cut or not, so the patch test holds on every remaining nodal
+   * domain; and the faces a remaining domain shares with a hole become free
+   * boundary, carrying no traction, which is what a crack face is.
+   *
+   * Two dimensions (plane strain, axisymmetric): a quadrant is the
+   * quadrilateral of the vertex, its two edge midpoints and the cell centre.
+   */
+  template <int dim>
+  class KernelCuts
+  {
+  public:
+    using Quadrant = std::array<dealii::Point<dim>, 4>;
+
+    /** @p bin_size: at least the longest segment asked about (the largest support). */
+    explicit KernelCuts(double bin_size);
+
+    /** The quadrants at the vertex of the mesh at @p position, of every owned or ghost cell around it. */
+    static std::vector<Quadrant>
+    nodal_domain(const dealii::Triangulation<dim> &mesh, const dealii::Point<dim> &position);
+
+    /**
+     * Cut the nodal domains @p quadrants of @p particles (each rank gives
+     * those it found failed; collective: every rank receives them all).
+     * Returns the number of particles newly cut over all ranks.
+     */
+    unsigned int
+    cut(MPI_Comm comm, const std::map<unsigned int, std::vector<Quadrant>> &quadrants);
+
+    /**
+     * Whether the segment from @p a to @p b passes through the interior of a
+     * cut quadrant (grown by the fraction @p margin about its centroid: a
+     * margin tells the segments that only graze a hole).
+     */
+    bool
+    blocks(const dealii::Point<dim> &a, const dealii::Point<dim> &b, double margin = 0) const;
+
+    /** Whether particle @p I's nodal domain is cut (it has failed). */
+    bool
+    contains(unsigned int I) const
+    {
+      return particles.count(I) > 0;
+    }
+
+    unsigned int
+    n_cut_particles() const
+    {
+      return particles.size();
+    }
+
+  private:
+    void
+    insert(const Quadrant &quadrant);
+
+    double                                           bin_size;
+    std::set<unsigned int>                           particles;
+    std::vector<Quadrant>                            quadrants;
+    std::map<std::array<long, dim>, std::vector<unsigned int>> bins;
+  };
+} // namespace ember

@@ -1,0 +1,186 @@
+// The nodal domains of failed particles as holes for the kernels: segment
+// tests against their quadrants, binned.
+
+#include <deal.II/base/geometry_info.h>
+
+#include <ember/base/input_error.h>
+#include <ember/discretization/kernel_cuts.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace ember
+{
+  template <int dim>
+  KernelCuts<dim>::KernelCuts(const double bin)
+    : bin_size(bin)
+  {
+    if (dim != 2)
+      throw InputError("Mechanics/Separation = cut kernels: built for two dimensions (plane strain, axisymmetric) "
+                       "so far; a 3d quadrant is a hexahedron whose faces need not be planar");
+  }
+
+  template <int dim>
+  std::vector<typename KernelCuts<dim>::Quadrant>
+  KernelCuts<dim>::nodal_domain(const dealii::Triangulation<dim> &mesh, const dealii::Point<dim> &position)
+  {
+    std::vector<Quadrant> out;
+    for (const auto &cell : mesh.active_cell_iterators())
+      if (!cell->is_artificial())
+        for (const unsigned int v : cell->vertex_indices())
+          if (cell->vertex(v).distance(position) < 1e-9 * cell->minimum_vertex_distance())
+            {
+              // The neighbours of vertex v along the cell's edges (lexicographic numbering: flip one bit).
+              const dealii::Point<dim> a = cell->vertex(v ^ 1), b = cell->vertex(v ^ 2);
+              dealii::Point<dim>       centre;
+              for (const unsigned int w : cell->vertex_indices())
+                centre += cell->vertex(w) / double(cell->n_vertices());
+              const dealii::Point<dim> X = cell->vertex(v);
+              out.push_back({X, X + 0.5 * (a - X), centre, X + 0.5 * (b - X)});
+            }
+    return out;
+  }
+
+  template <int dim>
+  unsigned int
+  KernelCuts<dim>::cut(const MPI_Comm comm, const std::map<unsigned int, std::vector<Quadrant>> &found)
+  {
+    // Flatten: particle, count, then the quadrants' coordinates.
+    std::vector<double> mine;
+    for (const auto &[I, list] : found)
+      {
+        mine.push_back(I);
+        mine.push_back(list.size());
+        for (const Quadrant &q : list)
+          for (const auto &p : q)
+            for (unsigned int d = 0; d < dim; ++d)
+              mine.push_back(p[d]);
+      }
+    unsigned int added = 0;
+    for (const auto &theirs : dealii::Utilities::MPI::all_gather(comm, mine))
+      for (std::size_t k = 0; k < theirs.size();)
+        {
+          const auto         I = static_cast<unsigned int>(theirs[k++]);
+          const auto         n = static_cast<unsigned int>(theirs[k++]);
+          const bool         fresh = particles.insert(I).second;
+          added += fresh ? 1 : 0;
+          for (unsigned int j = 0; j < n; ++j)
+            {
+              Quadrant q;
+              for (auto &p : q)
+                for (unsigned int d = 0; d < dim; ++d)
+                  p[d] = theirs[k++];
+              if (fresh)
+                insert(q);
+            }
+        }
+    return added;
+  }
+
+  template <int dim>
+  void
+  KernelCuts<dim>::insert(const Quadrant &quadrant)
+  {
+    const unsigned int index = quadrants.size();
+    quadrants.push_back(quadrant);
+    std::array<long, dim> lo, hi;
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        double min = quadrant[0][d], max = quadrant[0][d];
+        for (const auto &p : quadrant)
+          {
+            min = std::min(min, p[d]);
+            max = std::max(max, p[d]);
+          }
+        lo[d] = static_cast<long>(std::floor(min / bin_size));
+        hi[d] = static_cast<long>(std::floor(max / bin_size));
+      }
+    for (long i = lo[0]; i <= hi[0]; ++i)
+      for (long j = lo[1]; j <= hi[1]; ++j)
+        bins[{{i, j}}].push_back(index);
+  }
+
+  namespace
+  {
+    /**
+     * Whether the segment a -> b runs through the interior of the convex
+     * quadrilateral @p q for a positive length (Cyrus-Beck clipping against
+     * its four edges). A segment that only touches it, or ends on its
+     * boundary coming from outside, is not blocked; one along an edge
+     * between two quadrants of the same hole is (closed half-planes).
+     */
+    template <int dim>
+    bool
+    passes_through(const std::array<dealii::Point<dim>, 4> &quadrant,
+                   const dealii::Point<dim> &               a,
+                   const dealii::Point<dim> &               b,
+                   const double                             margin)
+    {
+      // Grown by @p margin about its centroid.
+      dealii::Point<dim> centroid;
+      for (const auto &p : quadrant)
+        centroid += p / 4.;
+      std::array<dealii::Point<dim>, 4> q;
+      for (unsigned int k = 0; k < 4; ++k)
+        q[k] = centroid + (1 + margin) * (quadrant[k] - centroid);
+      const dealii::Tensor<1, dim> s = b - a;
+      // Orientation of the quadrilateral, so that the normals point inwards.
+      const double area = (q[1] - q[0])[0] * (q[2] - q[0])[1] - (q[1] - q[0])[1] * (q[2] - q[0])[0] +
+                          (q[2] - q[0])[0] * (q[3] - q[0])[1] - (q[2] - q[0])[1] * (q[3] - q[0])[0];
+      const double sign = area > 0 ? 1.0 : -1.0;
+      double       t_in = 0, t_out = 1;
+      const double scale = std::max((q[2] - q[0]).norm(), (q[3] - q[1]).norm());
+      for (unsigned int e = 0; e < 4; ++e)
+        {
+          const dealii::Point<dim> &p0 = q[e], &p1 = q[(e + 1) % 4];
+          dealii::Tensor<1, dim>    inward;
+          inward[0] = -sign * (p1 - p0)[1];
+          inward[1] = sign * (p1 - p0)[0];
+          inward /= inward.norm();
+          // Signed distance of a from the edge (positive inside), and its rate along the segment.
+          const double distance = inward * (a - p0), rate = inward * s;
+          if (std::abs(rate) < 1e-12 * scale)
+            {
+              if (distance < -1e-9 * scale)
+                return false; // parallel and outside
+              continue;
+            }
+          const double t = -distance / rate;
+          if (rate > 0)
+            t_in = std::max(t_in, t);
+          else
+            t_out = std::min(t_out, t);
+          if (t_in >= t_out)
+            return false;
+        }
+      return (t_out - t_in) * s.norm() > 1e-9 * scale;
+    }
+  } // namespace
+
+  template <int dim>
+  bool
+  KernelCuts<dim>::blocks(const dealii::Point<dim> &a, const dealii::Point<dim> &b, const double margin) const
+  {
+    if (quadrants.empty())
+      return false;
+    std::array<long, dim> lo, hi;
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        lo[d] = static_cast<long>(std::floor(std::min(a[d], b[d]) / bin_size));
+        hi[d] = static_cast<long>(std::floor(std::max(a[d], b[d]) / bin_size));
+      }
+    for (long i = lo[0]; i <= hi[0]; ++i)
+      for (long j = lo[1]; j <= hi[1]; ++j)
+        {
+          const auto bin = bins.find({{i, j}});
+          if (bin != bins.end())
+            for (const unsigned int k : bin->second)
+              if (passes_through<dim>(quadrants[k], a, b, margin))
+                return true;
+        }
+    return false;
+  }
+
+  template class KernelCuts<2>;
+  template class KernelCuts<3>;
+} // namespace ember

@@ -1,0 +1,474 @@
+// Separation (doc/mechanics.md, "Separation"): failed particles' nodal
+// domains cut out of the kernels, the nodal integration rebuilt around them,
+// and the pieces the body has broken into.
+
+#include <deal.II/base/timer.h>
+#include <deal.II/lac/full_matrix.h>
+#include <deal.II/lac/vector.h>
+
+#include <ember/base/input_error.h>
+#include <ember/base/json_writer.h>
+#include <ember/base/scene.h>
+#include <ember/discretization/crk_basis.h>
+#include <ember/discretization/discretization.h>
+#include <ember/discretization/kernel_cuts.h>
+#include <ember/discretization/nodal_integration.h>
+#include <ember/geometry/domain.h>
+#include <ember/physics/mechanics/mechanics.h>
+#include <ember/rk/particle_cloud.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace ember
+{
+  template <int dim>
+  void
+  Mechanics<dim>::setup_separation()
+  {
+    const std::string key = "Mechanics/Separation";
+    separation_interval   = context.scene.get_integer("Mechanics/Separation interval");
+    if (context.scene.get(key) == "none")
+      return;
+    if (!nodal || context.scene.get("Discretization/CRK/Integration") != "scni")
+      context.scene.fail(key, "cut kernels need Discretization/Method = crk with Discretization/CRK/Integration = scni");
+    if (dim != 2)
+      context.scene.fail(key, "cut kernels are built for two dimensions (plane strain, axisymmetric) so far");
+    if (material->damage_index() < 0)
+      context.scene.fail(key, "cut kernels cut failed particles: choose a failure law (Material/Failure/Model)");
+    if (dealii::Utilities::MPI::n_mpi_processes(context.domain.communicator()) > 1)
+      context.scene.fail(key, "cut kernels run on one MPI rank so far (the coefficients near a cut are re-fitted "
+                              "by one rank)");
+    const auto &crk = dynamic_cast<const CRKBasis<dim> &>(basis());
+    cuts            = std::make_unique<KernelCuts<dim>>(1.01 * crk.particles().max_support());
+    cut_correction.reinit(context.domain.triangulation(), nodal->points_per_cell(), 9);
+    for (unsigned int k = 0; k < cut_correction.data.size(); k += 9)
+      for (unsigned int i = 0; i < 3; ++i)
+        cut_correction.data[k + 4 * i] = 1;
+    context.log << "  mechanics: failed particles cut the kernels (looked for every " << separation_interval
+                << " sub-steps)" << std::endl;
+  }
+
+  template <int dim>
+  void
+  Mechanics<dim>::index_cell_unknowns()
+  {
+    // Where each cell's unknowns sit among the ghosted ones: the force loop
+    // gathers the displacement from there without touching PETSc.
+    const auto &tria = context.domain.triangulation();
+    cell_relevant.assign(tria.n_active_cells(), {});
+    point_supports.assign(tria.n_active_cells(), {});
+    for (const auto &cell : tria.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          for (const auto i : cell_shape(cell).dof_indices)
+            {
+              if (!relevant_dofs().is_element(i))
+                throw RunError("mechanics: unknown " + std::to_string(i) +
+                               " reaches a point of this rank but is not among its ghosted unknowns");
+              cell_relevant[cell->active_cell_index()].push_back(relevant_dofs().index_within_set(i));
+            }
+          point_supports[cell->active_cell_index()].reinit(cell_shape(cell), nodal ? nodal->hessians(cell) : nullptr);
+        }
+  }
+
+  namespace
+  {
+    /**
+     * Whether particle @p I still sees, among @p candidates and itself, at
+     * least dim + 1 particles not on one line (plane) within their supports
+     * and not behind a cut: what the moment matrix of a linear basis needs.
+     * A particle seen only past the corner of a hole does not count (the
+     * holes grown by 5%): points a little off the particle, where its
+     * gradients are differenced and its nodal domain integrated, would not
+     * see it.
+     */
+    template <int dim>
+    bool
+    sees_enough_particles(const rk::ParticleCloud<dim> &                      cloud,
+                          const KernelCuts<dim> &                             cuts,
+                          const unsigned int                                  I,
+                          const std::vector<dealii::types::global_dof_index> &candidates)
+    {
+      const dealii::Point<dim> &X = cloud.position(I);
+      std::vector<dealii::Tensor<1, dim>> seen;
+      for (const auto J : candidates)
+        if (!cuts.contains(J) && X.distance(cloud.position(J)) < cloud.support(J) &&
+            (J == I || !cuts.blocks(cloud.position(J), X, 0.05)))
+          seen.push_back(cloud.position(J) - X);
+      if (seen.size() < dim + 1)
+        return false;
+      dealii::Tensor<1, dim> mean;
+      for (const auto &d : seen)
+        mean += d / double(seen.size());
+      dealii::Tensor<2, dim> scatter;
+      for (const auto &d : seen)
+        scatter += dealii::outer_product(d - mean, d - mean);
+      const double h = cloud.spacing(I);
+      return dealii::determinant(scatter) > 1e-6 * std::pow(h * h, dim);
+    }
+  } // namespace
+
+  template <int dim>
+  void
+  Mechanics<dim>::cut_failed_particles()
+  {
+    substeps_since_separation = 0;
+    const auto &                                                  crk  = dynamic_cast<const CRKBasis<dim> &>(basis());
+    const auto &                                                  tria = context.domain.triangulation();
+    std::map<unsigned int, std::vector<typename KernelCuts<dim>::Quadrant>> found;
+    for (const auto &cell : tria.active_cell_iterators())
+      if (cell->is_locally_owned())
+        for (unsigned int q = 0; q < cell_shape(cell).n_points(); ++q)
+          {
+            const unsigned int I = nodal->particle(cell, q);
+            if (!cuts->contains(I) && material->failed(material_state.at(cell, q)))
+              found[I] = KernelCuts<dim>::nodal_domain(tria, crk.particles().position(I));
+          }
+    dealii::TimerOutput::Scope scope(context.timer, "mechanics: kernel cuts");
+    unsigned int               added = cuts->cut(context.domain.communicator(), found);
+    if (added == 0)
+      return;
+    // A particle the cuts leave seeing too few others for a linear
+    // reproduction breaks off with them (a piece of one particle), until none does.
+    for (unsigned int more = 1; more > 0; added += more)
+      {
+        std::map<unsigned int, std::vector<typename KernelCuts<dim>::Quadrant>> isolated;
+        for (const auto &cell : tria.active_cell_iterators())
+          if (cell->is_locally_owned())
+            for (unsigned int q = 0; q < cell_shape(cell).n_points(); ++q)
+              {
+                const unsigned int I = nodal->particle(cell, q);
+                if (!cuts->contains(I) && !sees_enough_particles(crk.particles(), *cuts, I, cell_shape(cell).dof_indices))
+                  isolated[I] = KernelCuts<dim>::nodal_domain(tria, crk.particles().position(I));
+              }
+        more = cuts->cut(context.domain.communicator(), isolated);
+      }
+    // The new integration keeps every cell's list of unknowns, so the
+    // boundary faces' indices into it and the ghosted vectors stay valid.
+    const std::vector<dealii::Tensor<2, 3>>      F_old  = kinematic_gradients();
+    const std::unique_ptr<NodalIntegration<dim>> before = std::move(nodal);
+    nodal = std::make_unique<NodalIntegration<dim>>(crk,
+                                                    context.discretization.shapes(),
+                                                    context.domain,
+                                                    cells_needing_points,
+                                                    NodalIntegration<dim>::Rule::conforming,
+                                                    nodal_stabilization,
+                                                    cuts.get(),
+                                                    before.get());
+    index_cell_unknowns();
+    refit_coefficients(*before);
+    carry_cut_corrections(F_old, kinematic_gradients());
+    if (nodal_stabilization)
+      rebase_stabilization();
+    // The cut supports change the highest frequency: the stable step is re-estimated.
+    if (eigenvalue_step)
+      calibrate_stable_step(last_spacing_bound);
+    ++n_kernel_cuts;
+    context.log << "  mechanics: t = " << time_now << " s: " << added << " particles failed, kernels cut ("
+                << cuts->n_cut_particles() << " in all)" << std::endl;
+  }
+
+  template <int dim>
+  void
+  Mechanics<dim>::refit_coefficients(const NodalIntegration<dim> &before)
+  {
+    // Cut kernels change what the coefficients mean near the cut: the same
+    // coefficients would move the particles there (and jump their strain).
+    // The coefficients of the particles whose shape values changed are
+    // re-solved so that every such particle keeps its displacement and
+    // velocity, u_new(X_J) = u_old(X_J) (a collocation on those particles,
+    // the others' coefficients fixed). One rank (setup_separation).
+    const auto &tria = context.domain.triangulation();
+    std::map<unsigned int, unsigned int> owned_place; // particle -> owned index
+    for (unsigned int k = 0; k < owned_indices.size(); ++k)
+      owned_place[owned_indices[k]] = k;
+    struct Row
+    {
+      unsigned int                        particle;
+      std::vector<unsigned int>           unknowns;
+      std::vector<double>                 values;
+      std::array<dealii::Tensor<1, dim>, 2> target; // u, v at the particle before the cut
+    };
+    std::vector<Row>                     rows;
+    std::map<unsigned int, unsigned int> column; // affected particle -> its column
+    for (const auto &cell : tria.active_cell_iterators())
+      if (cell->is_locally_owned())
+        for (unsigned int q = 0; q < cell_shape(cell).n_points(); ++q)
+          {
+            const unsigned int J = nodal->particle(cell, q);
+            if (cuts->contains(J))
+              continue;
+            const auto &unknowns = cell_shape(cell).dof_indices;
+            Row         row{J, {}, {}, {}};
+            bool        changed = false;
+            for (unsigned int i = 0; i < unknowns.size(); ++i)
+              {
+                const double old_value = before.particle_value(cell, i, q), value = nodal->particle_value(cell, i, q);
+                changed |= std::abs(value - old_value) > 1e-14;
+                const unsigned int k = owned_place.at(unknowns[i]);
+                for (unsigned int c = 0; c < dim; ++c)
+                  {
+                    row.target[0][c] += old_value * u[c][k];
+                    row.target[1][c] += old_value * v[c][k];
+                  }
+                if (value != 0)
+                  {
+                    row.unknowns.push_back(unknowns[i]);
+                    row.values.push_back(value);
+                  }
+              }
+            if (changed)
+              {
+                column[J] = rows.size();
+                rows.push_back(row);
+              }
+          }
+    const unsigned int n = rows.size();
+    if (n == 0)
+      return;
+    dealii::FullMatrix<double> A(n, n);
+    std::array<dealii::Vector<double>, 2 * dim> rhs;
+    for (auto &b : rhs)
+      b.reinit(n);
+    for (unsigned int r = 0; r < n; ++r)
+      {
+        for (unsigned int c = 0; c < dim; ++c)
+          {
+            rhs[c][r]       = rows[r].target[0][c];
+            rhs[dim + c][r] = rows[r].target[1][c];
+          }
+        for (unsigned int e = 0; e < rows[r].unknowns.size(); ++e)
+          {
+            const unsigned int I = rows[r].unknowns[e];
+            const auto         j = column.find(I);
+            if (j != column.end())
+              A(r, j->second) += rows[r].values[e];
+            else
+              for (unsigned int c = 0; c < dim; ++c)
+                {
+                  const unsigned int k = owned_place.at(I);
+                  rhs[c][r] -= rows[r].values[e] * u[c][k];
+                  rhs[dim + c][r] -= rows[r].values[e] * v[c][k];
+                }
+          }
+      }
+    A.gauss_jordan();
+    dealii::Vector<double> x(n);
+    for (unsigned int c = 0; c < dim; ++c)
+      {
+        A.vmult(x, rhs[c]);
+        for (const auto &[J, j] : column)
+          u[c][owned_place.at(J)] = x[j];
+        A.vmult(x, rhs[dim + c]);
+        for (const auto &[J, j] : column)
+          v[c][owned_place.at(J)] = x[j];
+      }
+    communicate_displacement();
+  }
+
+  template <int dim>
+  std::vector<dealii::Tensor<2, 3>>
+  Mechanics<dim>::kinematic_gradients()
+  {
+    std::vector<dealii::Tensor<2, 3>> gradients;
+    CellState                         s;
+    ForceTotals                       totals;
+    for (const auto &cell : context.domain.triangulation().active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          uncorrected_kinematics(cell, cell_shape(cell), s);
+          gradients.insert(gradients.end(), s.F.begin(), s.F.end());
+        }
+    return gradients;
+  }
+
+  template <int dim>
+  void
+  Mechanics<dim>::carry_cut_corrections(const std::vector<dealii::Tensor<2, 3>> &F_old,
+                                        const std::vector<dealii::Tensor<2, 3>> &F_new)
+  {
+    std::size_t p = 0;
+    for (const auto &cell : context.domain.triangulation().active_cell_iterators())
+      if (cell->is_locally_owned())
+        for (unsigned int q = 0; q < cell_shape(cell).n_points(); ++q, ++p)
+          {
+            double *             stored = cut_correction.at(cell, q);
+            dealii::Tensor<2, 3> K;
+            for (unsigned int i = 0; i < 3; ++i)
+              for (unsigned int j = 0; j < 3; ++j)
+                K[i][j] = stored[3 * i + j];
+            // A cut particle's point carries nothing: its correction does not matter.
+            if (!(dealii::determinant(F_new[p]) > 0))
+              continue;
+            K = dealii::invert(F_new[p]) * F_old[p] * K;
+            for (unsigned int i = 0; i < 3; ++i)
+              for (unsigned int j = 0; j < 3; ++j)
+                stored[3 * i + j] = K[i][j];
+          }
+  }
+
+  template <int dim>
+  void
+  Mechanics<dim>::rebase_stabilization()
+  {
+    // The stabilization integrates the change of the second derivatives G_d;
+    // a cut changes the supports, not the motion, so G_d's reference is
+    // re-taken from the new supports and the stress S keeps its value.
+    // (Releasing S where the second derivatives changed, its energy booked
+    // as dissipated, closed the separating strip's account to 0.8% instead
+    // of 0.18%: the released forces ring.)
+    constexpr unsigned int block = dim * dim * dim;
+    for (const auto &cell : context.domain.triangulation().active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          const auto &positions = cell_relevant[cell->active_cell_index()];
+          const auto &supports  = point_supports[cell->active_cell_index()];
+          for (unsigned int q = 0; q < cell_shape(cell).n_points(); ++q)
+            {
+              const auto at      = supports.at_point(q);
+              double *   history = stabilization_state.at(cell, q);
+              std::fill(history + block, history + 2 * block, 0.0);
+              for (unsigned int e = 0; e < at.n_hessian; ++e)
+                {
+                  const unsigned int            k = at.local[at.hessian_entry[e]];
+                  const dealii::Tensor<2, dim> &H = at.hessian[e];
+                  for (unsigned int d = 0; d < dim; ++d)
+                    for (unsigned int c = 0; c < dim; ++c)
+                      for (unsigned int b = 0; b < dim; ++b)
+                        history[block + d * dim * dim + c * dim + b] += relevant_u[c][positions[k]] * H[b][d];
+                }
+            }
+        }
+  }
+
+  namespace
+  {
+    /** The root of @p i in the union-find forest @p parent, halving the path. */
+    unsigned int
+    find_root(std::vector<unsigned int> &parent, unsigned int i)
+    {
+      while (parent[i] != i)
+        {
+          parent[i] = parent[parent[i]];
+          i         = parent[i];
+        }
+      return i;
+    }
+  } // namespace
+
+  template <int dim>
+  void
+  Mechanics<dim>::write_fragments(JsonValue &results) const
+  {
+    // Each point joins the particles its support reaches (nonzero gradient);
+    // rank 0 unites the lists of all ranks. Failed particles reach nothing
+    // and are left out: they fly free.
+    std::vector<unsigned int> links; // count, then the particles, point after point
+    for (const auto &cell : context.domain.triangulation().active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          const ShapeData<dim> &data = cell_shape(cell);
+          for (unsigned int q = 0; q < data.n_points(); ++q)
+            {
+              std::vector<unsigned int> reached;
+              for (unsigned int i = 0; i < data.n_dofs(); ++i)
+                if (data.gradients(i, q).norm_square() > 0)
+                  reached.push_back(data.dof_indices[i]);
+              links.push_back(reached.size());
+              links.insert(links.end(), reached.begin(), reached.end());
+            }
+        }
+    // Per owned particle: id, mass, force and momentum (the pieces' balances).
+    std::vector<double> particles;
+    for (unsigned int k = 0; k < owned_indices.size(); ++k)
+      {
+        particles.push_back(owned_indices[k]);
+        particles.push_back(lumped_mass[k]);
+        for (unsigned int c = 0; c < dim; ++c)
+          particles.push_back(f[c][k]);
+        for (unsigned int c = 0; c < dim; ++c)
+          particles.push_back(lumped_mass[k] * v[c][k]);
+      }
+    const MPI_Comm comm       = context.domain.communicator();
+    const auto     all_links  = dealii::Utilities::MPI::gather(comm, links);
+    const auto     all_owned  = dealii::Utilities::MPI::gather(comm, particles);
+    if (dealii::Utilities::MPI::this_mpi_process(comm) != 0)
+      return;
+    const unsigned int        N = basis().n_dofs();
+    std::vector<unsigned int> parent(N);
+    std::iota(parent.begin(), parent.end(), 0u);
+    std::vector<bool> free(N, true);
+    for (const auto &list : all_links)
+      for (std::size_t k = 0; k < list.size();)
+        {
+          const unsigned int n = list[k++];
+          for (unsigned int j = 0; j < n; ++j)
+            {
+              free[list[k + j]] = false;
+              parent[find_root(parent, list[k + j])] = find_root(parent, list[k]);
+            }
+          k += n;
+        }
+    // The pieces: mass, net force against the sum of its particles' force magnitudes.
+    struct Piece
+    {
+      double                 mass = 0, force_magnitude = 0;
+      dealii::Tensor<1, dim> force, momentum;
+    };
+    std::map<unsigned int, Piece> pieces;
+    unsigned int                  n_free = 0;
+    for (const auto &list : all_owned)
+      for (std::size_t k = 0; k < list.size(); k += 2 + 2 * dim)
+        {
+          const auto I = static_cast<unsigned int>(list[k]);
+          if (free[I])
+            {
+              ++n_free;
+              continue;
+            }
+          Piece &piece = pieces[find_root(parent, I)];
+          piece.mass += list[k + 1];
+          dealii::Tensor<1, dim> force;
+          for (unsigned int c = 0; c < dim; ++c)
+            {
+              force[c] = list[k + 2 + c];
+              piece.momentum[c] += list[k + 2 + dim + c];
+            }
+          piece.force += force;
+          piece.force_magnitude += force.norm();
+        }
+    double total = 0, largest = 0, imbalance = 0;
+    for (const auto &[root, piece] : pieces)
+      {
+        total += piece.mass;
+        largest = std::max(largest, piece.mass);
+        if (piece.force_magnitude > 0)
+          imbalance = std::max(imbalance, piece.force.norm() / piece.force_magnitude);
+      }
+    // Flat numbers (the tests compare those), then the pieces' masses.
+    results["fragments"]                      = static_cast<unsigned long>(pieces.size());
+    results["free_particles"]                 = static_cast<unsigned long>(n_free);
+    results["largest_fragment_mass_fraction"] = total > 0 ? largest / total : 0.0;
+    results["fragment_force_imbalance"]       = imbalance;
+    JsonValue &masses                         = results["fragment_masses"];
+    for (const auto &[root, piece] : pieces)
+      masses.push_back(JsonValue(piece.mass));
+  }
+
+#define EMBER_INSTANTIATE_SEPARATION(dim)                                   \
+  template void Mechanics<dim>::setup_separation();                         \
+  template void Mechanics<dim>::index_cell_unknowns();                      \
+  template void Mechanics<dim>::cut_failed_particles();                     \
+  template void Mechanics<dim>::rebase_stabilization();                     \
+  template void Mechanics<dim>::refit_coefficients(const NodalIntegration<dim> &); \
+  template std::vector<dealii::Tensor<2, 3>> Mechanics<dim>::kinematic_gradients(); \
+  template void Mechanics<dim>::carry_cut_corrections(const std::vector<dealii::Tensor<2, 3>> &, \
+                                                      const std::vector<dealii::Tensor<2, 3>> &); \
+  template void Mechanics<dim>::write_fragments(JsonValue &) const;
+
+  EMBER_INSTANTIATE_SEPARATION(2)
+  EMBER_INSTANTIATE_SEPARATION(3)
+#undef EMBER_INSTANTIATE_SEPARATION
+} // namespace ember
