@@ -2,6 +2,7 @@
 // tests against their quadrants, binned.
 
 #include <deal.II/base/geometry_info.h>
+#include <deal.II/grid/grid_tools.h>
 
 #include <ember/base/input_error.h>
 #include <ember/discretization/kernel_cuts.h>
@@ -22,20 +23,26 @@ namespace ember
 
   template <int dim>
   std::vector<typename KernelCuts<dim>::Quadrant>
-  KernelCuts<dim>::nodal_domain(const dealii::Triangulation<dim> &mesh, const dealii::Point<dim> &position)
+  KernelCuts<dim>::nodal_domain(const typename dealii::Triangulation<dim>::active_cell_iterator &cell,
+                                const dealii::Point<dim> &                                        position)
   {
+    unsigned int vertex = dealii::numbers::invalid_unsigned_int;
+    for (const unsigned int v : cell->vertex_indices())
+      if (cell->vertex(v).distance(position) < 1e-9 * cell->minimum_vertex_distance())
+        vertex = cell->vertex_index(v);
+    if (vertex == dealii::numbers::invalid_unsigned_int)
+      throw RunError("kernel cuts: the particle is at no vertex of its cell (scni puts particles at vertices)");
     std::vector<Quadrant> out;
-    for (const auto &cell : mesh.active_cell_iterators())
-      if (!cell->is_artificial())
-        for (const unsigned int v : cell->vertex_indices())
-          if (cell->vertex(v).distance(position) < 1e-9 * cell->minimum_vertex_distance())
+    for (const auto &around : dealii::GridTools::find_cells_adjacent_to_vertex(cell->get_triangulation(), vertex))
+      if (!around->is_artificial())
+        for (const unsigned int v : around->vertex_indices())
+          if (around->vertex_index(v) == vertex)
             {
               // The neighbours of vertex v along the cell's edges (lexicographic numbering: flip one bit).
-              const dealii::Point<dim> a = cell->vertex(v ^ 1), b = cell->vertex(v ^ 2);
+              const dealii::Point<dim> X = around->vertex(v), a = around->vertex(v ^ 1), b = around->vertex(v ^ 2);
               dealii::Point<dim>       centre;
-              for (const unsigned int w : cell->vertex_indices())
-                centre += cell->vertex(w) / double(cell->n_vertices());
-              const dealii::Point<dim> X = cell->vertex(v);
+              for (const unsigned int w : around->vertex_indices())
+                centre += around->vertex(w) / double(around->n_vertices());
               out.push_back({X, X + 0.5 * (a - X), centre, X + 0.5 * (b - X)});
             }
     return out;

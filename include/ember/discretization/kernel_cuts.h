@@ -37,9 +37,14 @@ namespace ember
     /** @p bin_size: at least the longest segment asked about (the largest support). */
     explicit KernelCuts(double bin_size);
 
-    /** The quadrants at the vertex of the mesh at @p position, of every owned or ghost cell around it. */
+    /**
+     * The quadrants at the vertex at @p position of @p cell, of every owned
+     * or ghost cell around that vertex (the ghost layer holds all of them
+     * for a point in an owned cell).
+     */
     static std::vector<Quadrant>
-    nodal_domain(const dealii::Triangulation<dim> &mesh, const dealii::Point<dim> &position);
+    nodal_domain(const typename dealii::Triangulation<dim>::active_cell_iterator &cell,
+                 const dealii::Point<dim> &                                        position);
 
     /**
      * Cut the nodal domains @p quadrants of @p particles (each rank gives

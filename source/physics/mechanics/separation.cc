@@ -37,9 +37,6 @@ namespace ember
       context.scene.fail(key, "cut kernels are built for two dimensions (plane strain, axisymmetric) so far");
     if (material->damage_index() < 0)
       context.scene.fail(key, "cut kernels cut failed particles: choose a failure law (Material/Failure/Model)");
-    if (dealii::Utilities::MPI::n_mpi_processes(context.domain.communicator()) > 1)
-      context.scene.fail(key, "cut kernels run on one MPI rank so far (the coefficients near a cut are re-fitted "
-                              "by one rank)");
     const auto &crk = dynamic_cast<const CRKBasis<dim> &>(basis());
     cuts            = std::make_unique<KernelCuts<dim>>(1.01 * crk.particles().max_support());
     cut_correction.reinit(context.domain.triangulation(), nodal->points_per_cell(), 9);
@@ -124,7 +121,7 @@ namespace ember
           {
             const unsigned int I = nodal->particle(cell, q);
             if (!cuts->contains(I) && material->failed(material_state.at(cell, q)))
-              found[I] = KernelCuts<dim>::nodal_domain(tria, crk.particles().position(I));
+              found[I] = KernelCuts<dim>::nodal_domain(cell, crk.particles().position(I));
           }
     dealii::TimerOutput::Scope scope(context.timer, "mechanics: kernel cuts");
     unsigned int               added = cuts->cut(context.domain.communicator(), found);
@@ -141,7 +138,7 @@ namespace ember
               {
                 const unsigned int I = nodal->particle(cell, q);
                 if (!cuts->contains(I) && !sees_enough_particles(crk.particles(), *cuts, I, cell_shape(cell).dof_indices))
-                  isolated[I] = KernelCuts<dim>::nodal_domain(tria, crk.particles().position(I));
+                  isolated[I] = KernelCuts<dim>::nodal_domain(cell, crk.particles().position(I));
               }
         more = cuts->cut(context.domain.communicator(), isolated);
       }
@@ -171,28 +168,45 @@ namespace ember
   }
 
   template <int dim>
+  std::array<std::vector<double>, dim>
+  Mechanics<dim>::relevant_velocity() const
+  {
+    std::array<std::vector<double>, dim> relevant_v;
+    for (unsigned int c = 0; c < dim; ++c)
+      {
+        owned_work_vector[c].set(owned_indices, v[c]);
+        owned_work_vector[c].compress(dealii::VectorOperation::insert);
+        velocity_output[c] = owned_work_vector[c];
+        relevant_v[c].resize(relevant_indices.size());
+        velocity_output[c].extract_subvector_to(relevant_indices, relevant_v[c]);
+      }
+    return relevant_v;
+  }
+
+  template <int dim>
   void
   Mechanics<dim>::refit_coefficients(const NodalIntegration<dim> &before)
   {
     // Cut kernels change what the coefficients mean near the cut: the same
     // coefficients would move the particles there (and jump their strain).
-    // The coefficients of the particles whose shape values changed are
-    // re-solved so that every such particle keeps its displacement and
-    // velocity, u_new(X_J) = u_old(X_J) (a collocation on those particles,
-    // the others' coefficients fixed). One rank (setup_separation).
-    const auto &tria = context.domain.triangulation();
-    std::map<unsigned int, unsigned int> owned_place; // particle -> owned index
-    for (unsigned int k = 0; k < owned_indices.size(); ++k)
-      owned_place[owned_indices[k]] = k;
+    // The coefficients of the particles whose shape values changed (the set
+    // A) are re-solved so that each of them keeps its displacement and
+    // velocity, u_new(X_J) = u_old(X_J) for J in A, the others' coefficients
+    // fixed: a collocation on A, a small dense system every rank solves alike.
+    const auto &tria       = context.domain.triangulation();
+    const auto  relevant_v = relevant_velocity();
+    const auto  value_of   = [&](const unsigned int I, const unsigned int c, const bool velocity) {
+      const auto k = relevant_dofs().index_within_set(I);
+      return velocity ? relevant_v[c][k] : relevant_u[c][k];
+    };
+    // This rank's points whose shape values changed: particle, then (unknown, new value) pairs, and u, v before.
     struct Row
     {
-      unsigned int                        particle;
-      std::vector<unsigned int>           unknowns;
-      std::vector<double>                 values;
-      std::array<dealii::Tensor<1, dim>, 2> target; // u, v at the particle before the cut
+      unsigned int                                  particle;
+      std::vector<std::pair<unsigned int, double>> entries;
+      std::array<double, 2 * dim>                   target{};
     };
-    std::vector<Row>                     rows;
-    std::map<unsigned int, unsigned int> column; // affected particle -> its column
+    std::vector<Row> rows;
     for (const auto &cell : tria.active_cell_iterators())
       if (cell->is_locally_owned())
         for (unsigned int q = 0; q < cell_shape(cell).n_points(); ++q)
@@ -201,69 +215,83 @@ namespace ember
             if (cuts->contains(J))
               continue;
             const auto &unknowns = cell_shape(cell).dof_indices;
-            Row         row{J, {}, {}, {}};
+            Row         row{J, {}, {}};
             bool        changed = false;
             for (unsigned int i = 0; i < unknowns.size(); ++i)
               {
                 const double old_value = before.particle_value(cell, i, q), value = nodal->particle_value(cell, i, q);
                 changed |= std::abs(value - old_value) > 1e-14;
-                const unsigned int k = owned_place.at(unknowns[i]);
                 for (unsigned int c = 0; c < dim; ++c)
                   {
-                    row.target[0][c] += old_value * u[c][k];
-                    row.target[1][c] += old_value * v[c][k];
+                    row.target[c] += old_value * value_of(unknowns[i], c, false);
+                    row.target[dim + c] += old_value * value_of(unknowns[i], c, true);
                   }
                 if (value != 0)
-                  {
-                    row.unknowns.push_back(unknowns[i]);
-                    row.values.push_back(value);
-                  }
+                  row.entries.emplace_back(unknowns[i], value);
               }
             if (changed)
-              {
-                column[J] = rows.size();
-                rows.push_back(row);
-              }
+              rows.push_back(row);
           }
-    const unsigned int n = rows.size();
+    const MPI_Comm comm = context.domain.communicator();
+    // A, over the ranks, in increasing particle order: the columns.
+    std::vector<unsigned int> mine;
+    for (const Row &row : rows)
+      mine.push_back(row.particle);
+    std::map<unsigned int, unsigned int> column;
+    for (const auto &theirs : dealii::Utilities::MPI::all_gather(comm, mine))
+      for (const unsigned int J : theirs)
+        column.emplace(J, 0);
+    unsigned int n = 0;
+    for (auto &[J, j] : column)
+      j = n++;
     if (n == 0)
       return;
-    dealii::FullMatrix<double> A(n, n);
+    // Each row as numbers: its column, its entries in A's columns (count, then pairs), its right-hand sides.
+    std::vector<double> packed;
+    for (const Row &row : rows)
+      {
+        std::array<double, 2 * dim>                   rhs = row.target;
+        std::vector<std::pair<unsigned int, double>> in_A;
+        for (const auto &[I, value] : row.entries)
+          if (column.count(I) > 0)
+            in_A.emplace_back(column.at(I), value);
+          else
+            for (unsigned int c = 0; c < dim; ++c)
+              {
+                rhs[c] -= value * value_of(I, c, false);
+                rhs[dim + c] -= value * value_of(I, c, true);
+              }
+        packed.push_back(column.at(row.particle));
+        packed.push_back(in_A.size());
+        for (const auto &[j, value] : in_A)
+          packed.insert(packed.end(), {double(j), value});
+        packed.insert(packed.end(), rhs.begin(), rhs.end());
+      }
+    dealii::FullMatrix<double>                  A(n, n);
     std::array<dealii::Vector<double>, 2 * dim> rhs;
     for (auto &b : rhs)
       b.reinit(n);
-    for (unsigned int r = 0; r < n; ++r)
-      {
-        for (unsigned int c = 0; c < dim; ++c)
-          {
-            rhs[c][r]       = rows[r].target[0][c];
-            rhs[dim + c][r] = rows[r].target[1][c];
-          }
-        for (unsigned int e = 0; e < rows[r].unknowns.size(); ++e)
-          {
-            const unsigned int I = rows[r].unknowns[e];
-            const auto         j = column.find(I);
-            if (j != column.end())
-              A(r, j->second) += rows[r].values[e];
-            else
-              for (unsigned int c = 0; c < dim; ++c)
-                {
-                  const unsigned int k = owned_place.at(I);
-                  rhs[c][r] -= rows[r].values[e] * u[c][k];
-                  rhs[dim + c][r] -= rows[r].values[e] * v[c][k];
-                }
-          }
-      }
+    for (const auto &theirs : dealii::Utilities::MPI::all_gather(comm, packed))
+      for (std::size_t k = 0; k < theirs.size();)
+        {
+          const auto r = static_cast<unsigned int>(theirs[k++]);
+          for (auto m = static_cast<unsigned int>(theirs[k++]); m > 0; --m, k += 2)
+            A(r, static_cast<unsigned int>(theirs[k])) += theirs[k + 1];
+          for (unsigned int b = 0; b < 2 * dim; ++b)
+            rhs[b][r] = theirs[k++];
+        }
     A.gauss_jordan();
     dealii::Vector<double> x(n);
-    for (unsigned int c = 0; c < dim; ++c)
+    for (unsigned int b = 0; b < 2 * dim; ++b)
       {
-        A.vmult(x, rhs[c]);
-        for (const auto &[J, j] : column)
-          u[c][owned_place.at(J)] = x[j];
-        A.vmult(x, rhs[dim + c]);
-        for (const auto &[J, j] : column)
-          v[c][owned_place.at(J)] = x[j];
+        A.vmult(x, rhs[b]);
+        auto &target = b < dim ? u[b] : v[b - dim];
+        for (unsigned int k = 0; k < owned_indices.size(); ++k)
+          {
+            const auto j = column.find(owned_indices[k]);
+            if (j != column.end())
+              target[k] = x[j->second];
+          }
       }
     communicate_displacement();
   }
@@ -463,6 +491,7 @@ namespace ember
   template void Mechanics<dim>::cut_failed_particles();                     \
   template void Mechanics<dim>::rebase_stabilization();                     \
   template void Mechanics<dim>::refit_coefficients(const NodalIntegration<dim> &); \
+  template std::array<std::vector<double>, dim> Mechanics<dim>::relevant_velocity() const; \
   template std::vector<dealii::Tensor<2, 3>> Mechanics<dim>::kinematic_gradients(); \
   template void Mechanics<dim>::carry_cut_corrections(const std::vector<dealii::Tensor<2, 3>> &, \
                                                       const std::vector<dealii::Tensor<2, 3>> &); \

@@ -542,6 +542,9 @@ namespace ember
     /** Cut the nodal domains of particles failed since the last look and rebuild the nodal integration. */
     void
     cut_failed_particles();
+    /** The velocity coefficients of the ghosted unknowns (in the order of relevant_indices). */
+    std::array<std::vector<double>, dim>
+    relevant_velocity() const;
     /** Re-solve the coefficients whose particles' shape values the cut changed: they keep u and v (@p before: the old integration). */
     void
     refit_coefficients(const NodalIntegration<dim> &before);
