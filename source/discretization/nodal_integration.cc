@@ -297,37 +297,50 @@ namespace ember
           }
         if (!keep_hessians)
           continue;
-        // Near a cut, a window cut between the particle and a difference
-        // point changes every shape function there (through the moment
-        // matrix): that side's difference is no second derivative, and the
-        // other side's (one-sided) is taken instead, or none.
-        std::array<bool, dim> forward, backward;
+        difference_second_derivatives(raw, r, ne, x, delta, nodal.hessians, q);
+      }
+  }
+
+  template <int dim>
+  void
+  NodalIntegration<dim>::difference_second_derivatives(const ShapeData<dim> &                    raw,
+                                                       const unsigned int                        r,
+                                                       const unsigned int                        ne,
+                                                       const dealii::Point<dim> &                x,
+                                                       const double                              delta,
+                                                       PointMajorTable<dealii::Tensor<2, dim>> &hessians,
+                                                       const unsigned int                        q) const
+  {
+    // Near a cut, a window cut between the particle and a difference point
+    // changes every shape function there (through the moment matrix): that
+    // side's difference is no second derivative, and the other side's
+    // (one-sided) is taken instead, or none.
+    std::array<bool, dim> forward, backward;
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        dealii::Point<dim> x_plus = x, x_minus = x;
+        x_plus[d] += delta;
+        x_minus[d] -= delta;
+        forward[d]  = cuts == nullptr || same_windows(raw.dof_indices, x, x_plus);
+        backward[d] = cuts == nullptr || same_windows(raw.dof_indices, x, x_minus);
+      }
+    for (unsigned int i = 0; i < raw.n_dofs(); ++i)
+      {
+        dealii::Tensor<2, dim> h;
         for (unsigned int d = 0; d < dim; ++d)
           {
-            dealii::Point<dim> x_plus = x, x_minus = x;
-            x_plus[d] += delta;
-            x_minus[d] -= delta;
-            forward[d]  = cuts == nullptr || same_windows(raw.dof_indices, x, x_plus);
-            backward[d] = cuts == nullptr || same_windows(raw.dof_indices, x, x_minus);
+            const unsigned int     plus = ne + (r * dim + d) * 2;
+            dealii::Tensor<1, dim> diff;
+            if (forward[d] && backward[d])
+              diff = (raw.gradients(i, plus) - raw.gradients(i, plus + 1)) / (2 * delta);
+            else if (forward[d])
+              diff = (raw.gradients(i, plus) - raw.gradients(i, r)) / delta;
+            else if (backward[d])
+              diff = (raw.gradients(i, r) - raw.gradients(i, plus + 1)) / delta;
+            for (unsigned int c = 0; c < dim; ++c)
+              h[c][d] = diff[c];
           }
-        for (unsigned int i = 0; i < n; ++i)
-          {
-            dealii::Tensor<2, dim> h;
-            for (unsigned int d = 0; d < dim; ++d)
-              {
-                const unsigned int     plus = ne + (r * dim + d) * 2;
-                dealii::Tensor<1, dim> diff;
-                if (forward[d] && backward[d])
-                  diff = (raw.gradients(i, plus) - raw.gradients(i, plus + 1)) / (2 * delta);
-                else if (forward[d])
-                  diff = (raw.gradients(i, plus) - raw.gradients(i, r)) / delta;
-                else if (backward[d])
-                  diff = (raw.gradients(i, r) - raw.gradients(i, plus + 1)) / delta;
-                for (unsigned int c = 0; c < dim; ++c)
-                  h[c][d] = diff[c];
-              }
-            nodal.hessians(i, q) = 0.5 * (h + dealii::transpose(h));
-          }
+        hessians(i, q) = 0.5 * (h + dealii::transpose(h));
       }
   }
 

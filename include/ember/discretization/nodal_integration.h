@@ -196,6 +196,19 @@ namespace ember
     /** The smoothed rows of the complete @p nodal_domains of this rank's points, into their cells. */
     void
     take_smoothed_rows(const std::map<unsigned int, internal::NodalDomainSums<dim>> &nodal_domains);
+    /**
+     * The second derivatives at evaluated point @p r of @p raw (its
+     * difference points after the @p ne evaluated ones, @p delta away along
+     * each axis) into column @p q of @p hessians.
+     */
+    void
+    difference_second_derivatives(const ShapeData<dim> &                    raw,
+                                  unsigned int                              r,
+                                  unsigned int                              ne,
+                                  const dealii::Point<dim> &                x,
+                                  double                                    delta,
+                                  PointMajorTable<dealii::Tensor<2, dim>> &hessians,
+                                  unsigned int                              q) const;
     /** Whether every one of @p particles has its window cut at @p a exactly when at @p b. */
     bool
     same_windows(const std::vector<dealii::types::global_dof_index> &particles,

@@ -9,6 +9,7 @@
 #include <ember/discretization/nodal_integration.h>
 #include <ember/geometry/domain.h>
 #include <ember/physics/mechanics/mechanics.h>
+#include <ember/physics/mechanics/piece_contact.h>
 
 #include <algorithm>
 #include <cmath>
@@ -78,6 +79,8 @@ namespace ember
             }
         }
     finish_forces(t, totals);
+    if (piece_contact)
+      add_piece_contact_forces();
   }
 
   template <int dim>

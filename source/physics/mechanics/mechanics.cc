@@ -10,6 +10,7 @@
 #include <ember/discretization/crk_basis.h>
 #include <ember/discretization/discretization.h>
 #include <ember/discretization/kernel_cuts.h>
+#include <ember/physics/mechanics/piece_contact.h>
 #include <ember/discretization/nodal_integration.h>
 #include <ember/fields/field_store.h>
 #include <ember/fields/thermal_field.h>
@@ -133,6 +134,21 @@ namespace ember
                         "reach across them; cut kernels: a failed particle's nodal domain is cut out of "
                         "every window, so that no force crosses a line of failed particles and the body "
                         "breaks into pieces (CRK with scni, two dimensions; doc/mechanics.md, \"Separation\").");
+      prm.declare_entry("Piece contact",
+                        "none",
+                        Selection("none|penalty"),
+                        "Contact between pieces of the body (separated by cut kernels, or apart from the "
+                        "start): penalty repels particles of different pieces closer than Piece contact "
+                        "distance times their mean spacing (CRK; doc/mechanics.md, \"Contact between pieces\").");
+      prm.declare_entry("Piece contact stiffness",
+                        "1",
+                        ember::Patterns::Positive(),
+                        "beta in the pair stiffness k = beta M h^(dim-2), M the P-wave modulus, h the mean "
+                        "particle spacing; above 1 the stable step no longer covers it.");
+      prm.declare_entry("Piece contact distance",
+                        "1",
+                        ember::Patterns::Positive(),
+                        "c in the contact distance d0 = c (h_I + h_J) / 2 between particles of different pieces.");
       prm.declare_entry("Separation interval",
                         "10",
                         Integer(1),
@@ -445,6 +461,7 @@ namespace ember
     setup_separation();
     allocate_state();
     compute_reference_modulus();
+    setup_piece_contact();
     setup_hourglass_control();
     allocate_penalty_faces();
     find_forced_faces();

@@ -9,6 +9,7 @@
 #include <ember/geometry/domain.h>
 #include <ember/io/probes.h>
 #include <ember/physics/mechanics/mechanics.h>
+#include <ember/physics/mechanics/piece_contact.h>
 
 #include <algorithm>
 #include <limits>
@@ -245,11 +246,12 @@ namespace ember
     results["max_point_temperature"] = dealii::Utilities::MPI::max(T_max, comm);
     if (material->damage_index() >= 0)
       results["failed_points"] = static_cast<unsigned long>(count_failed_points());
+    if (cuts || piece_contact)
+      write_fragments(results);
     if (cuts)
-      {
-        results["kernel_cuts"] = n_kernel_cuts;
-        write_fragments(results);
-      }
+      results["kernel_cuts"] = n_kernel_cuts;
+    if (piece_contact)
+      results["piece_contact_overlap"] = piece_contact->largest_overlap();
     results["viscous_dissipation"]   = dealii::Utilities::MPI::sum(viscous, comm);
     if (!impact_face_ids.empty())
       {

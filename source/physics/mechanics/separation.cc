@@ -1,6 +1,7 @@
-// Separation (doc/mechanics.md, "Separation"): failed particles' nodal
-// domains cut out of the kernels, the nodal integration rebuilt around them,
-// and the pieces the body has broken into.
+// Separation and contact between pieces (doc/mechanics.md, "Failure and
+// separation", "Contact between pieces"): failed particles' nodal domains
+// cut out of the kernels, the nodal integration rebuilt around them, the
+// pieces the body has broken into, and the contact forces between them.
 
 #include <deal.II/base/timer.h>
 #include <deal.II/lac/full_matrix.h>
@@ -15,6 +16,7 @@
 #include <ember/discretization/nodal_integration.h>
 #include <ember/geometry/domain.h>
 #include <ember/physics/mechanics/mechanics.h>
+#include <ember/physics/mechanics/piece_contact.h>
 #include <ember/rk/particle_cloud.h>
 
 #include <algorithm>
@@ -111,6 +113,8 @@ namespace ember
   void
   Mechanics<dim>::cut_failed_particles()
   {
+    // The look costs too, found or not: the timer holds both.
+    dealii::TimerOutput::Scope scope(context.timer, "mechanics: kernel cuts");
     substeps_since_separation = 0;
     const auto &                                                  crk  = dynamic_cast<const CRKBasis<dim> &>(basis());
     const auto &                                                  tria = context.domain.triangulation();
@@ -123,8 +127,7 @@ namespace ember
             if (!cuts->contains(I) && material->failed(material_state.at(cell, q)))
               found[I] = KernelCuts<dim>::nodal_domain(cell, crk.particles().position(I));
           }
-    dealii::TimerOutput::Scope scope(context.timer, "mechanics: kernel cuts");
-    unsigned int               added = cuts->cut(context.domain.communicator(), found);
+    unsigned int added = cuts->cut(context.domain.communicator(), found);
     if (added == 0)
       return;
     // A particle the cuts leave seeing too few others for a linear
@@ -163,7 +166,9 @@ namespace ember
     if (eigenvalue_step)
       calibrate_stable_step(last_spacing_bound);
     ++n_kernel_cuts;
-    context.log << "  mechanics: t = " << time_now << " s: " << added << " particles failed, kernels cut ("
+    if (piece_contact)
+      piece_contact->set_pieces(piece_labels().first);
+    context.log << "  mechanics: t = " << time_now << " s: " << added << " particles failed or broke off, kernels cut ("
                 << cuts->n_cut_particles() << " in all)" << std::endl;
   }
 
@@ -387,12 +392,11 @@ namespace ember
   } // namespace
 
   template <int dim>
-  void
-  Mechanics<dim>::write_fragments(JsonValue &results) const
+  std::pair<std::vector<unsigned int>, std::vector<bool>>
+  Mechanics<dim>::piece_labels() const
   {
-    // Each point joins the particles its support reaches (nonzero gradient);
-    // rank 0 unites the lists of all ranks. Failed particles reach nothing
-    // and are left out: they fly free.
+    // Each point joins the particles its support reaches (nonzero gradient,
+    // or value: a finite element's node); every rank unites all ranks' lists.
     std::vector<unsigned int> links; // count, then the particles, point after point
     for (const auto &cell : context.domain.triangulation().active_cell_iterators())
       if (cell->is_locally_owned())
@@ -408,7 +412,32 @@ namespace ember
               links.insert(links.end(), reached.begin(), reached.end());
             }
         }
-    // Per owned particle: id, mass, force and momentum (the pieces' balances).
+    const unsigned int        N = basis().n_dofs();
+    std::vector<unsigned int> parent(N);
+    std::iota(parent.begin(), parent.end(), 0u);
+    std::vector<bool> free(N, true);
+    for (const auto &list : dealii::Utilities::MPI::all_gather(context.domain.communicator(), links))
+      for (std::size_t k = 0; k < list.size();)
+        {
+          const unsigned int n = list[k++];
+          for (unsigned int j = 0; j < n; ++j)
+            {
+              free[list[k + j]]                       = false;
+              parent[find_root(parent, list[k + j])] = find_root(parent, list[k]);
+            }
+          k += n;
+        }
+    for (unsigned int I = 0; I < N; ++I)
+      parent[I] = find_root(parent, I);
+    return {parent, free};
+  }
+
+  template <int dim>
+  void
+  Mechanics<dim>::write_fragments(JsonValue &results) const
+  {
+    const auto [piece_of, free] = piece_labels();
+    // Per owned particle: id, mass, force (the pieces' balances).
     std::vector<double> particles;
     for (unsigned int k = 0; k < owned_indices.size(); ++k)
       {
@@ -416,39 +445,20 @@ namespace ember
         particles.push_back(lumped_mass[k]);
         for (unsigned int c = 0; c < dim; ++c)
           particles.push_back(f[c][k]);
-        for (unsigned int c = 0; c < dim; ++c)
-          particles.push_back(lumped_mass[k] * v[c][k]);
       }
-    const MPI_Comm comm       = context.domain.communicator();
-    const auto     all_links  = dealii::Utilities::MPI::gather(comm, links);
-    const auto     all_owned  = dealii::Utilities::MPI::gather(comm, particles);
-    if (dealii::Utilities::MPI::this_mpi_process(comm) != 0)
+    const auto all_owned = dealii::Utilities::MPI::gather(context.domain.communicator(), particles);
+    if (dealii::Utilities::MPI::this_mpi_process(context.domain.communicator()) != 0)
       return;
-    const unsigned int        N = basis().n_dofs();
-    std::vector<unsigned int> parent(N);
-    std::iota(parent.begin(), parent.end(), 0u);
-    std::vector<bool> free(N, true);
-    for (const auto &list : all_links)
-      for (std::size_t k = 0; k < list.size();)
-        {
-          const unsigned int n = list[k++];
-          for (unsigned int j = 0; j < n; ++j)
-            {
-              free[list[k + j]] = false;
-              parent[find_root(parent, list[k + j])] = find_root(parent, list[k]);
-            }
-          k += n;
-        }
     // The pieces: mass, net force against the sum of its particles' force magnitudes.
     struct Piece
     {
       double                 mass = 0, force_magnitude = 0;
-      dealii::Tensor<1, dim> force, momentum;
+      dealii::Tensor<1, dim> force;
     };
     std::map<unsigned int, Piece> pieces;
     unsigned int                  n_free = 0;
     for (const auto &list : all_owned)
-      for (std::size_t k = 0; k < list.size(); k += 2 + 2 * dim)
+      for (std::size_t k = 0; k < list.size(); k += 2 + dim)
         {
           const auto I = static_cast<unsigned int>(list[k]);
           if (free[I])
@@ -456,14 +466,11 @@ namespace ember
               ++n_free;
               continue;
             }
-          Piece &piece = pieces[find_root(parent, I)];
+          Piece &piece = pieces[piece_of[I]];
           piece.mass += list[k + 1];
           dealii::Tensor<1, dim> force;
           for (unsigned int c = 0; c < dim; ++c)
-            {
-              force[c] = list[k + 2 + c];
-              piece.momentum[c] += list[k + 2 + dim + c];
-            }
+            force[c] = list[k + 2 + c];
           piece.force += force;
           piece.force_magnitude += force.norm();
         }
@@ -485,6 +492,67 @@ namespace ember
       masses.push_back(JsonValue(piece.mass));
   }
 
+  template <int dim>
+  void
+  Mechanics<dim>::setup_piece_contact()
+  {
+    const std::string key = "Mechanics/Piece contact";
+    if (context.scene.get(key) == "none")
+      return;
+    const auto *crk = dynamic_cast<const CRKBasis<dim> *>(&basis());
+    if (crk == nullptr)
+      context.scene.fail(key, "contact between pieces acts on particles: use Discretization/Method = crk");
+    // Every rank holds every particle's site and spacing (a contact partner may be anywhere).
+    std::vector<double> mine;
+    for (const auto I : crk->particles().locally_owned())
+      {
+        mine.push_back(I);
+        for (unsigned int d = 0; d < dim; ++d)
+          mine.push_back(crk->particles().position(I)[d]);
+        mine.push_back(crk->particles().spacing(I));
+      }
+    const unsigned int              N = basis().n_dofs();
+    std::vector<dealii::Point<dim>> sites(N);
+    std::vector<double>             spacing(N);
+    for (const auto &theirs : dealii::Utilities::MPI::all_gather(context.domain.communicator(), mine))
+      for (std::size_t k = 0; k < theirs.size(); k += dim + 2)
+        {
+          const auto I = static_cast<unsigned int>(theirs[k]);
+          for (unsigned int d = 0; d < dim; ++d)
+            sites[I][d] = theirs[k + 1 + d];
+          spacing[I] = theirs[k + 1 + dim];
+        }
+    piece_contact = std::make_unique<PieceContact<dim>>(std::move(sites),
+                                                        std::move(spacing),
+                                                        reference_modulus,
+                                                        context.scene.get_positive_double("Mechanics/Piece contact stiffness"),
+                                                        context.scene.get_positive_double("Mechanics/Piece contact distance"));
+    piece_contact->set_pieces(piece_labels().first);
+  }
+
+  template <int dim>
+  void
+  Mechanics<dim>::add_piece_contact_forces()
+  {
+    dealii::TimerOutput::Scope scope(context.timer, "mechanics: piece contact");
+    // Every particle's displacement coefficient, on every rank.
+    std::vector<double> mine;
+    for (unsigned int k = 0; k < owned_indices.size(); ++k)
+      {
+        mine.push_back(owned_indices[k]);
+        for (unsigned int c = 0; c < dim; ++c)
+          mine.push_back(u[c][k]);
+      }
+    std::vector<dealii::Tensor<1, dim>> displacement(basis().n_dofs());
+    for (const auto &theirs : dealii::Utilities::MPI::all_gather(context.domain.communicator(), mine))
+      for (std::size_t k = 0; k < theirs.size(); k += dim + 1)
+        for (unsigned int c = 0; c < dim; ++c)
+          displacement[static_cast<unsigned int>(theirs[k])][c] = theirs[k + 1 + c];
+    std::vector<unsigned int> owned(owned_indices.begin(), owned_indices.end());
+    const double energy = piece_contact->add_forces(displacement, owned, f);
+    this->energy.stored += dealii::Utilities::MPI::sum(energy, context.domain.communicator());
+  }
+
 #define EMBER_INSTANTIATE_SEPARATION(dim)                                   \
   template void Mechanics<dim>::setup_separation();                         \
   template void Mechanics<dim>::index_cell_unknowns();                      \
@@ -495,7 +563,10 @@ namespace ember
   template std::vector<dealii::Tensor<2, 3>> Mechanics<dim>::kinematic_gradients(); \
   template void Mechanics<dim>::carry_cut_corrections(const std::vector<dealii::Tensor<2, 3>> &, \
                                                       const std::vector<dealii::Tensor<2, 3>> &); \
-  template void Mechanics<dim>::write_fragments(JsonValue &) const;
+  template void Mechanics<dim>::write_fragments(JsonValue &) const;        \
+  template void Mechanics<dim>::setup_piece_contact();                      \
+  template void Mechanics<dim>::add_piece_contact_forces();                 \
+  template std::pair<std::vector<unsigned int>, std::vector<bool>> Mechanics<dim>::piece_labels() const;
 
   EMBER_INSTANTIATE_SEPARATION(2)
   EMBER_INSTANTIATE_SEPARATION(3)

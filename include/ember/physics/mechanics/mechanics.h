@@ -32,6 +32,8 @@ namespace ember
   class NodalIntegration;
   template <int dim>
   class KernelCuts;
+  template <int dim>
+  class PieceContact;
 
   /**
    * Explicit total-Lagrangian dynamics of a solid (doc/mechanics.md):
@@ -197,6 +199,8 @@ namespace ember
     std::unique_ptr<KernelCuts<dim>> cuts;
     /** Sub-steps between looks for newly failed particles, and since the last look. */
     unsigned int separation_interval = 0, substeps_since_separation = 0;
+    /** Contact between pieces (Mechanics/Piece contact = penalty); null otherwise. */
+    std::unique_ptr<PieceContact<dim>> piece_contact;
     /** How often the kernels were cut (the time it took: the timer "mechanics: kernel cuts"). */
     unsigned int n_kernel_cuts = 0;
     /** The hourglass control of FE cells integrated at one point; null otherwise. */
@@ -557,6 +561,19 @@ namespace ember
     /** The stabilization's last second derivatives set to the new supports', so that a cut adds no stress. */
     void
     rebase_stabilization();
+    /** Read Mechanics/Piece contact; with penalty gather every particle's site and label the pieces. */
+    void
+    setup_piece_contact();
+    /**
+     * The piece of every particle on every rank (particles joined when a
+     * point's support reaches both), and whether each is free (reached by
+     * no point: a failed particle flying on its own, a piece of its own).
+     */
+    std::pair<std::vector<unsigned int>, std::vector<bool>>
+    piece_labels() const;
+    /** Add the contact forces between pieces to f and their potential to the stored energy. */
+    void
+    add_piece_contact_forces();
     /**
      * The pieces the body has broken into: particles joined when a point's
      * support reaches both (failed particles left out), with each piece's
