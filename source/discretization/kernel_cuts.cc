@@ -85,6 +85,40 @@ namespace ember
   }
 
   template <int dim>
+  std::vector<double>
+  KernelCuts<dim>::to_values() const
+  {
+    std::vector<double> values{double(particles.size())};
+    values.insert(values.end(), particles.begin(), particles.end());
+    values.push_back(quadrants.size());
+    for (const Quadrant &q : quadrants)
+      for (const auto &p : q)
+        for (unsigned int d = 0; d < dim; ++d)
+          values.push_back(p[d]);
+    return values;
+  }
+
+  template <int dim>
+  void
+  KernelCuts<dim>::restore(const std::vector<double> &values)
+  {
+    particles.clear();
+    quadrants.clear();
+    bins.clear();
+    std::size_t k = 0;
+    for (auto n = static_cast<std::size_t>(values.at(k++)); n > 0; --n)
+      particles.insert(static_cast<unsigned int>(values.at(k++)));
+    for (auto n = static_cast<std::size_t>(values.at(k++)); n > 0; --n)
+      {
+        Quadrant q;
+        for (auto &p : q)
+          for (unsigned int d = 0; d < dim; ++d)
+            p[d] = values.at(k++);
+        insert(q);
+      }
+  }
+
+  template <int dim>
   void
   KernelCuts<dim>::insert(const Quadrant &quadrant)
   {

@@ -54,6 +54,12 @@ namespace ember
     unsigned int
     cut(MPI_Comm comm, const std::map<unsigned int, std::vector<Quadrant>> &quadrants);
 
+    /** The cut particles and quadrants as numbers (a checkpoint's entry), and back. */
+    std::vector<double>
+    to_values() const;
+    void
+    restore(const std::vector<double> &values);
+
     /**
      * Whether the segment from @p a to @p b passes through the interior of a
      * cut quadrant (grown by the fraction @p margin about its centroid: a

@@ -1,8 +1,13 @@
 // What explicit dynamics keeps in a checkpoint, and how it reads it back.
 
-#include <ember/io/state_archive.h>
 #include <ember/base/input_error.h>
+#include <ember/discretization/crk_basis.h>
+#include <ember/discretization/discretization.h>
+#include <ember/discretization/kernel_cuts.h>
+#include <ember/discretization/nodal_integration.h>
+#include <ember/io/state_archive.h>
 #include <ember/physics/mechanics/mechanics.h>
+#include <ember/physics/mechanics/piece_contact.h>
 
 #include <algorithm>
 #include <array>
@@ -78,17 +83,47 @@ namespace ember
     archive.put_count(key + "eigenvalue estimates", n_eigenvalue_estimates);
     archive.put_count(key + "substeps since estimate", substeps_since_estimate);
     archive.put_value(key + "initial energy", energy.initial_total);
+    if (cuts)
+      {
+        archive.put_values(key + "kernel cuts", cuts->to_values());
+        archive.put_values(key + "cut correction", cut_correction.data);
+        archive.put_count(key + "kernel cut events", n_kernel_cuts);
+        archive.put_count(key + "substeps since separation", substeps_since_separation);
+      }
+  }
+
+  template <int dim>
+  void
+  Mechanics<dim>::load_kernel_cuts(const StateArchive &archive, const std::string &key)
+  {
+    // The cuts, the points' reference corrections and the counts; then the
+    // nodal integration rebuilt around the cuts as the run had it (the same
+    // rebuild, from the same cut set, keeping set-up's lists of unknowns).
+    cuts->restore(archive.get_any_values(key + "kernel cuts"));
+    archive.get_values(key + "cut correction", cut_correction.data);
+    n_kernel_cuts             = archive.get_count(key + "kernel cut events");
+    substeps_since_separation = archive.get_count(key + "substeps since separation");
+    if (cuts->n_cut_particles() == 0)
+      return;
+    const auto &                                 crk          = dynamic_cast<const CRKBasis<dim> &>(basis());
+    const std::unique_ptr<NodalIntegration<dim>> uncut_set_up = std::move(nodal);
+    nodal = std::make_unique<NodalIntegration<dim>>(crk,
+                                                    context.discretization.shapes(),
+                                                    context.domain,
+                                                    cells_needing_points,
+                                                    NodalIntegration<dim>::Rule::conforming,
+                                                    nodal_stabilization,
+                                                    cuts.get(),
+                                                    uncut_set_up.get());
+    index_cell_unknowns();
+    if (piece_contact)
+      piece_contact->set_pieces(piece_labels().first);
   }
 
   template <int dim>
   void
   Mechanics<dim>::load_state(const StateArchive &archive)
   {
-    // The cut nodal domains and the points' reference corrections are not
-    // in the checkpoint yet: a restart would silently heal every crack.
-    if (cuts)
-      throw InputError("Mechanics/Separation = cut kernels: a restart cannot restore the cut kernels yet "
-                       "(run the scene from its start)");
     const std::string key = name() + "/";
     for (const auto &[entry, values] : checkpointed_vectors(*this))
       archive.get_values(key + entry, *values);
@@ -121,10 +156,14 @@ namespace ember
     energy.initial_total = archive.get_value(key + "initial energy");
     // The ghosted displacement the next force evaluation reads.
     communicate_displacement();
+    if (cuts)
+      load_kernel_cuts(archive, key);
   }
 
   template void Mechanics<2>::save_state(StateArchive &) const;
   template void Mechanics<3>::save_state(StateArchive &) const;
   template void Mechanics<2>::load_state(const StateArchive &);
   template void Mechanics<3>::load_state(const StateArchive &);
+  template void Mechanics<2>::load_kernel_cuts(const StateArchive &, const std::string &);
+  template void Mechanics<3>::load_kernel_cuts(const StateArchive &, const std::string &);
 } // namespace ember

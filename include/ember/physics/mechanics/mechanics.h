@@ -561,6 +561,9 @@ namespace ember
     /** The stabilization's last second derivatives set to the new supports', so that a cut adds no stress. */
     void
     rebase_stabilization();
+    /** A checkpoint's cuts (under @p key), and the nodal integration rebuilt around them. */
+    void
+    load_kernel_cuts(const StateArchive &archive, const std::string &key);
     /** Read Mechanics/Piece contact; with penalty gather every particle's site and label the pieces. */
     void
     setup_piece_contact();
