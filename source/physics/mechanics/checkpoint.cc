@@ -1,13 +1,10 @@
 // What explicit dynamics keeps in a checkpoint, and how it reads it back.
 
 #include <ember/base/input_error.h>
-#include <ember/discretization/crk_basis.h>
-#include <ember/discretization/discretization.h>
 #include <ember/discretization/kernel_cuts.h>
 #include <ember/discretization/nodal_integration.h>
 #include <ember/io/state_archive.h>
 #include <ember/physics/mechanics/mechanics.h>
-#include <ember/physics/mechanics/piece_contact.h>
 
 #include <algorithm>
 #include <array>
@@ -105,19 +102,7 @@ namespace ember
     substeps_since_separation = archive.get_count(key + "substeps since separation");
     if (cuts->n_cut_particles() == 0)
       return;
-    const auto &                                 crk          = dynamic_cast<const CRKBasis<dim> &>(basis());
-    const std::unique_ptr<NodalIntegration<dim>> uncut_set_up = std::move(nodal);
-    nodal = std::make_unique<NodalIntegration<dim>>(crk,
-                                                    context.discretization.shapes(),
-                                                    context.domain,
-                                                    cells_needing_points,
-                                                    NodalIntegration<dim>::Rule::conforming,
-                                                    nodal_stabilization,
-                                                    cuts.get(),
-                                                    uncut_set_up.get());
-    index_cell_unknowns();
-    if (piece_contact)
-      piece_contact->set_pieces(piece_labels().first);
+    rebuild_around_cuts();
   }
 
   template <int dim>

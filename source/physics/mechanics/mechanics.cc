@@ -739,12 +739,20 @@ namespace ember
   {
     ForceProfile::Scope scope(profile, ForceProfile::communication);
     for (unsigned int c = 0; c < dim; ++c)
-      {
-        owned_work_vector[c].set(owned_indices, u[c]);
-        owned_work_vector[c].compress(dealii::VectorOperation::insert);
-        displacement[c] = owned_work_vector[c];
-        displacement[c].extract_subvector_to(relevant_indices, relevant_u[c]);
-      }
+      ghost_values(c, u[c], displacement[c], relevant_u[c]);
+  }
+
+  template <int dim>
+  void
+  Mechanics<dim>::ghost_values(const unsigned int                  c,
+                               const std::vector<double> &         owned,
+                               dealii::PETScWrappers::MPI::Vector &ghosted,
+                               std::vector<double> &               relevant) const
+  {
+    owned_work_vector[c].set(owned_indices, owned);
+    owned_work_vector[c].compress(dealii::VectorOperation::insert);
+    ghosted = owned_work_vector[c];
+    ghosted.extract_subvector_to(relevant_indices, relevant);
   }
 
   template <int dim>

@@ -145,19 +145,9 @@ namespace ember
               }
         more = cuts->cut(context.domain.communicator(), isolated);
       }
-    // The new integration keeps every cell's list of unknowns, so the
-    // boundary faces' indices into it and the ghosted vectors stay valid.
-    const std::vector<dealii::Tensor<2, 3>>      F_old  = kinematic_gradients();
-    const std::unique_ptr<NodalIntegration<dim>> before = std::move(nodal);
-    nodal = std::make_unique<NodalIntegration<dim>>(crk,
-                                                    context.discretization.shapes(),
-                                                    context.domain,
-                                                    cells_needing_points,
-                                                    NodalIntegration<dim>::Rule::conforming,
-                                                    nodal_stabilization,
-                                                    cuts.get(),
-                                                    before.get());
-    index_cell_unknowns();
+    // F before the cut, for the corrections K that keep the material's F continuous.
+    const std::vector<dealii::Tensor<2, 3>> F_old  = kinematic_gradients();
+    const auto                              before = rebuild_around_cuts();
     refit_coefficients(*before);
     carry_cut_corrections(F_old, kinematic_gradients());
     if (nodal_stabilization)
@@ -166,8 +156,6 @@ namespace ember
     if (eigenvalue_step)
       calibrate_stable_step(last_spacing_bound);
     ++n_kernel_cuts;
-    if (piece_contact)
-      piece_contact->set_pieces(piece_labels().first);
     context.log << "  mechanics: t = " << time_now << " s: " << added << " particles failed or broke off, kernels cut ("
                 << cuts->n_cut_particles() << " in all)" << std::endl;
   }
@@ -179,13 +167,111 @@ namespace ember
     std::array<std::vector<double>, dim> relevant_v;
     for (unsigned int c = 0; c < dim; ++c)
       {
-        owned_work_vector[c].set(owned_indices, v[c]);
-        owned_work_vector[c].compress(dealii::VectorOperation::insert);
-        velocity_output[c] = owned_work_vector[c];
         relevant_v[c].resize(relevant_indices.size());
-        velocity_output[c].extract_subvector_to(relevant_indices, relevant_v[c]);
+        ghost_values(c, v[c], velocity_output[c], relevant_v[c]);
       }
     return relevant_v;
+  }
+
+  namespace
+  {
+    /** A collocation equation: a point's particle, its new shape values (unknown, value), u and v before the cut. */
+    template <int dim>
+    struct CollocationRow
+    {
+      unsigned int                                  particle;
+      std::vector<std::pair<unsigned int, double>> entries;
+      std::array<double, 2 * dim>                   target{};
+    };
+
+    /**
+     * Solve the collocation rows of every rank for the coefficients of their
+     * particles (the set A, the columns in increasing particle order), the
+     * other unknowns' @p value_of(I, component, velocity) moved to the right;
+     * every rank solves the same small dense system. Returns each particle of
+     * A's column and the solutions (u components, then v components).
+     */
+    template <int dim, typename ValueOf>
+    std::pair<std::map<unsigned int, unsigned int>, std::array<dealii::Vector<double>, 2 * dim>>
+    solve_collocation(const MPI_Comm comm, const std::vector<CollocationRow<dim>> &rows, const ValueOf &value_of)
+    {
+      std::vector<unsigned int> mine;
+      for (const auto &row : rows)
+        mine.push_back(row.particle);
+      std::map<unsigned int, unsigned int> column;
+      for (const auto &theirs : dealii::Utilities::MPI::all_gather(comm, mine))
+        for (const unsigned int J : theirs)
+          column.emplace(J, 0);
+      unsigned int n = 0;
+      for (auto &[J, j] : column)
+        j = n++;
+      std::array<dealii::Vector<double>, 2 * dim> solution;
+      if (n == 0)
+        return {column, solution};
+      // Each row as numbers: its column, its entries in A's columns (count, then pairs), its right-hand sides.
+      std::vector<double> packed;
+      for (const auto &row : rows)
+        {
+          std::array<double, 2 * dim>                   rhs = row.target;
+          std::vector<std::pair<unsigned int, double>> in_A;
+          for (const auto &[I, value] : row.entries)
+            if (column.count(I) > 0)
+              in_A.emplace_back(column.at(I), value);
+            else
+              for (unsigned int c = 0; c < dim; ++c)
+                {
+                  rhs[c] -= value * value_of(I, c, false);
+                  rhs[dim + c] -= value * value_of(I, c, true);
+                }
+          packed.push_back(column.at(row.particle));
+          packed.push_back(in_A.size());
+          for (const auto &[j, value] : in_A)
+            packed.insert(packed.end(), {double(j), value});
+          packed.insert(packed.end(), rhs.begin(), rhs.end());
+        }
+      dealii::FullMatrix<double>                  A(n, n);
+      std::array<dealii::Vector<double>, 2 * dim> rhs;
+      for (auto &b : rhs)
+        b.reinit(n);
+      for (const auto &theirs : dealii::Utilities::MPI::all_gather(comm, packed))
+        for (std::size_t k = 0; k < theirs.size();)
+          {
+            const auto r = static_cast<unsigned int>(theirs[k++]);
+            for (auto m = static_cast<unsigned int>(theirs[k++]); m > 0; --m, k += 2)
+              A(r, static_cast<unsigned int>(theirs[k])) += theirs[k + 1];
+            for (unsigned int b = 0; b < 2 * dim; ++b)
+              rhs[b][r] = theirs[k++];
+          }
+      A.gauss_jordan();
+      for (unsigned int b = 0; b < 2 * dim; ++b)
+        {
+          solution[b].reinit(n);
+          A.vmult(solution[b], rhs[b]);
+        }
+      return {column, solution};
+    }
+  } // namespace
+
+  template <int dim>
+  std::unique_ptr<NodalIntegration<dim>>
+  Mechanics<dim>::rebuild_around_cuts()
+  {
+    // The new integration keeps every cell's list of unknowns, so the
+    // boundary faces' indices into it and the ghosted vectors stay valid.
+    const auto &crk    = dynamic_cast<const CRKBasis<dim> &>(basis());
+    auto        before = std::move(nodal);
+    nodal              = std::make_unique<NodalIntegration<dim>>(crk,
+                                                    context.discretization.shapes(),
+                                                    context.domain,
+                                                    cells_needing_points,
+                                                    NodalIntegration<dim>::Rule::conforming,
+                                                    nodal_stabilization,
+                                                    cuts.get(),
+                                                    before.get());
+    index_cell_unknowns();
+    if (piece_contact)
+      piece_contact->set_pieces(piece_labels().first);
+    return before;
   }
 
   template <int dim>
@@ -197,31 +283,24 @@ namespace ember
     // The coefficients of the particles whose shape values changed (the set
     // A) are re-solved so that each of them keeps its displacement and
     // velocity, u_new(X_J) = u_old(X_J) for J in A, the others' coefficients
-    // fixed: a collocation on A, a small dense system every rank solves alike.
-    const auto &tria       = context.domain.triangulation();
-    const auto  relevant_v = relevant_velocity();
-    const auto  value_of   = [&](const unsigned int I, const unsigned int c, const bool velocity) {
+    // fixed: a collocation on A.
+    const auto relevant_v = relevant_velocity();
+    const auto value_of   = [&](const unsigned int I, const unsigned int c, const bool velocity) {
       const auto k = relevant_dofs().index_within_set(I);
       return velocity ? relevant_v[c][k] : relevant_u[c][k];
     };
-    // This rank's points whose shape values changed: particle, then (unknown, new value) pairs, and u, v before.
-    struct Row
-    {
-      unsigned int                                  particle;
-      std::vector<std::pair<unsigned int, double>> entries;
-      std::array<double, 2 * dim>                   target{};
-    };
-    std::vector<Row> rows;
-    for (const auto &cell : tria.active_cell_iterators())
+    // This rank's points whose shape values changed.
+    std::vector<CollocationRow<dim>> rows;
+    for (const auto &cell : context.domain.triangulation().active_cell_iterators())
       if (cell->is_locally_owned())
         for (unsigned int q = 0; q < cell_shape(cell).n_points(); ++q)
           {
             const unsigned int J = nodal->particle(cell, q);
             if (cuts->contains(J))
               continue;
-            const auto &unknowns = cell_shape(cell).dof_indices;
-            Row         row{J, {}, {}};
-            bool        changed = false;
+            const auto &        unknowns = cell_shape(cell).dof_indices;
+            CollocationRow<dim> row{J, {}, {}};
+            bool                changed = false;
             for (unsigned int i = 0; i < unknowns.size(); ++i)
               {
                 const double old_value = before.particle_value(cell, i, q), value = nodal->particle_value(cell, i, q);
@@ -237,65 +316,17 @@ namespace ember
             if (changed)
               rows.push_back(row);
           }
-    const MPI_Comm comm = context.domain.communicator();
-    // A, over the ranks, in increasing particle order: the columns.
-    std::vector<unsigned int> mine;
-    for (const Row &row : rows)
-      mine.push_back(row.particle);
-    std::map<unsigned int, unsigned int> column;
-    for (const auto &theirs : dealii::Utilities::MPI::all_gather(comm, mine))
-      for (const unsigned int J : theirs)
-        column.emplace(J, 0);
-    unsigned int n = 0;
-    for (auto &[J, j] : column)
-      j = n++;
-    if (n == 0)
+    const auto [column, solution] = solve_collocation<dim>(context.domain.communicator(), rows, value_of);
+    if (column.empty())
       return;
-    // Each row as numbers: its column, its entries in A's columns (count, then pairs), its right-hand sides.
-    std::vector<double> packed;
-    for (const Row &row : rows)
-      {
-        std::array<double, 2 * dim>                   rhs = row.target;
-        std::vector<std::pair<unsigned int, double>> in_A;
-        for (const auto &[I, value] : row.entries)
-          if (column.count(I) > 0)
-            in_A.emplace_back(column.at(I), value);
-          else
-            for (unsigned int c = 0; c < dim; ++c)
-              {
-                rhs[c] -= value * value_of(I, c, false);
-                rhs[dim + c] -= value * value_of(I, c, true);
-              }
-        packed.push_back(column.at(row.particle));
-        packed.push_back(in_A.size());
-        for (const auto &[j, value] : in_A)
-          packed.insert(packed.end(), {double(j), value});
-        packed.insert(packed.end(), rhs.begin(), rhs.end());
-      }
-    dealii::FullMatrix<double>                  A(n, n);
-    std::array<dealii::Vector<double>, 2 * dim> rhs;
-    for (auto &b : rhs)
-      b.reinit(n);
-    for (const auto &theirs : dealii::Utilities::MPI::all_gather(comm, packed))
-      for (std::size_t k = 0; k < theirs.size();)
-        {
-          const auto r = static_cast<unsigned int>(theirs[k++]);
-          for (auto m = static_cast<unsigned int>(theirs[k++]); m > 0; --m, k += 2)
-            A(r, static_cast<unsigned int>(theirs[k])) += theirs[k + 1];
-          for (unsigned int b = 0; b < 2 * dim; ++b)
-            rhs[b][r] = theirs[k++];
-        }
-    A.gauss_jordan();
-    dealii::Vector<double> x(n);
     for (unsigned int b = 0; b < 2 * dim; ++b)
       {
-        A.vmult(x, rhs[b]);
         auto &target = b < dim ? u[b] : v[b - dim];
         for (unsigned int k = 0; k < owned_indices.size(); ++k)
           {
             const auto j = column.find(owned_indices[k]);
             if (j != column.end())
-              target[k] = x[j->second];
+              target[k] = solution[b][j->second];
           }
       }
     communicate_displacement();
@@ -559,6 +590,7 @@ namespace ember
   template void Mechanics<dim>::cut_failed_particles();                     \
   template void Mechanics<dim>::rebase_stabilization();                     \
   template void Mechanics<dim>::refit_coefficients(const NodalIntegration<dim> &); \
+  template std::unique_ptr<NodalIntegration<dim>> Mechanics<dim>::rebuild_around_cuts(); \
   template std::array<std::vector<double>, dim> Mechanics<dim>::relevant_velocity() const; \
   template std::vector<dealii::Tensor<2, 3>> Mechanics<dim>::kinematic_gradients(); \
   template void Mechanics<dim>::carry_cut_corrections(const std::vector<dealii::Tensor<2, 3>> &, \

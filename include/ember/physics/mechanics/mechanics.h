@@ -386,6 +386,12 @@ namespace ember
     /** Push u into the ghosted PETSc vectors and the relevant copies. */
     void
     communicate_displacement();
+    /** Owned values of component @p c into @p ghosted (owned and ghosts) and its ghosted entries into @p relevant. */
+    void
+    ghost_values(unsigned int                        c,
+                 const std::vector<double> &         owned,
+                 dealii::PETScWrappers::MPI::Vector &ghosted,
+                 std::vector<double> &               relevant) const;
     double
     kinetic_energy() const;
     /** The points' temperature from the temperature field. */
@@ -546,6 +552,13 @@ namespace ember
     /** Cut the nodal domains of particles failed since the last look and rebuild the nodal integration. */
     void
     cut_failed_particles();
+    /**
+     * The nodal integration rebuilt with the current cuts, keeping every
+     * cell's list of unknowns, the cells' indices and the pieces renewed;
+     * returns the integration it replaced.
+     */
+    std::unique_ptr<NodalIntegration<dim>>
+    rebuild_around_cuts();
     /** The velocity coefficients of the ghosted unknowns (in the order of relevant_indices). */
     std::array<std::vector<double>, dim>
     relevant_velocity() const;
