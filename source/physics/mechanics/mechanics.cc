@@ -55,6 +55,40 @@ namespace ember
                         "evaluations an iteration, at most 50 iterations); 0: only at the start.");
     }
 
+    /** How failed particles cut the kernels, and how the pieces meet. */
+    void
+    declare_separation_parameters(dealii::ParameterHandler &prm)
+    {
+      using namespace dealii::Patterns;
+      prm.declare_entry("Separation",
+                        "none",
+                        Selection("none|cut kernels"),
+                        "none: failed points (Material/Failure) stop carrying load, the kernels still "
+                        "reach across them; cut kernels: a failed particle's nodal domain is cut out of "
+                        "every window, so that no force crosses a line of failed particles and the body "
+                        "breaks into pieces (CRK with scni, two dimensions; doc/mechanics.md, \"Failure and separation\").");
+      prm.declare_entry("Piece contact",
+                        "none",
+                        Selection("none|penalty"),
+                        "Contact between pieces of the body (separated by cut kernels, or apart from the "
+                        "start): penalty repels particles of different pieces closer than Piece contact "
+                        "distance times their mean spacing (CRK; doc/mechanics.md, \"Contact between pieces\").");
+      prm.declare_entry("Piece contact stiffness",
+                        "1",
+                        ember::Patterns::Positive(),
+                        "beta in the pair stiffness k = beta M h^(dim-2), M the P-wave modulus, h the mean "
+                        "particle spacing; above 1 the stable step no longer covers it.");
+      prm.declare_entry("Piece contact distance",
+                        "1",
+                        ember::Patterns::Positive(),
+                        "c in the contact distance d0 = c (h_I + h_J) / 2 between particles of different pieces.");
+      prm.declare_entry("Separation interval",
+                        "10",
+                        Integer(1),
+                        "With cut kernels: sub-steps between looks for newly failed particles (each look "
+                        "that finds some rebuilds the nodal integration).");
+    }
+
     void
     declare_scheme_parameters(dealii::ParameterHandler &prm)
     {
@@ -127,33 +161,6 @@ namespace ember
                         "Stop the run when the stable sub-step falls below this fraction of the "
                         "initial one (elements crushed so far that the run would not end); in [0, 1), "
                         "0: never.");
-      prm.declare_entry("Separation",
-                        "none",
-                        Selection("none|cut kernels"),
-                        "none: failed points (Material/Failure) stop carrying load, the kernels still "
-                        "reach across them; cut kernels: a failed particle's nodal domain is cut out of "
-                        "every window, so that no force crosses a line of failed particles and the body "
-                        "breaks into pieces (CRK with scni, two dimensions; doc/mechanics.md, \"Separation\").");
-      prm.declare_entry("Piece contact",
-                        "none",
-                        Selection("none|penalty"),
-                        "Contact between pieces of the body (separated by cut kernels, or apart from the "
-                        "start): penalty repels particles of different pieces closer than Piece contact "
-                        "distance times their mean spacing (CRK; doc/mechanics.md, \"Contact between pieces\").");
-      prm.declare_entry("Piece contact stiffness",
-                        "1",
-                        ember::Patterns::Positive(),
-                        "beta in the pair stiffness k = beta M h^(dim-2), M the P-wave modulus, h the mean "
-                        "particle spacing; above 1 the stable step no longer covers it.");
-      prm.declare_entry("Piece contact distance",
-                        "1",
-                        ember::Patterns::Positive(),
-                        "c in the contact distance d0 = c (h_I + h_J) / 2 between particles of different pieces.");
-      prm.declare_entry("Separation interval",
-                        "10",
-                        Integer(1),
-                        "With cut kernels: sub-steps between looks for newly failed particles (each look "
-                        "that finds some rebuilds the nodal integration).");
       prm.declare_entry("Energy error limit",
                         "0.05",
                         Double(0),
@@ -258,6 +265,7 @@ namespace ember
   {
     prm.enter_subsection("Mechanics");
     declare_scheme_parameters(prm);
+    declare_separation_parameters(prm);
     declare_stable_step_parameters(prm);
     declare_boundary_parameters(prm);
     prm.leave_subsection();
