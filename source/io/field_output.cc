@@ -83,13 +83,15 @@ namespace ember
   {
     if (!vtu && !xdmf)
       return;
-    const MPI_Comm       comm = domain.communicator();
+    const MPI_Comm comm = domain.communicator();
+    // Particles of their own (a bonded particle model) and no basis: the
+    // mesh carries nothing to show.
+    if (write_particles(basis, physics, time, index, comm) && basis == nullptr)
+      return;
     dealii::DataOut<dim> data_out;
     data_out.attach_triangulation(domain.triangulation());
     for (const auto &p : physics)
       p->add_output(data_out);
-    if (basis != nullptr)
-      write_particles(*basis, physics, time, index, comm);
 
     // Which rank owns each cell, for looking at the partition.
     dealii::Vector<float> subdomain(domain.triangulation().n_active_cells());
@@ -125,26 +127,33 @@ namespace ember
   }
 
   template <int dim>
-  void
-  FieldOutput<dim>::write_particles(const Basis<dim> &                                basis,
+  bool
+  FieldOutput<dim>::write_particles(const Basis<dim> *                                basis,
                                     const std::vector<std::unique_ptr<Physics<dim>>> &physics,
                                     const double                                      time,
                                     const unsigned int                                index,
                                     MPI_Comm                                          comm)
   {
-    NamedCoefficients fields;
-    for (const auto &p : physics)
-      p->add_particle_fields(fields);
     ParticleOutput<dim> particles;
-    basis.add_particles(particles, fields);
+    if (basis != nullptr)
+      {
+        NamedCoefficients fields;
+        for (const auto &p : physics)
+          p->add_particle_fields(fields);
+        basis->add_particles(particles, fields);
+      }
+    else
+      for (const auto &p : physics)
+        p->add_own_particles(particles);
     if (!particles.has_particles())
-      return;
+      return false;
     particle_records.emplace_back(time, particles.write(directory, index, time, comm));
     if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
       {
         std::ofstream pvd(directory + "/particles.pvd");
         dealii::DataOutBase::write_pvd_record(pvd, particle_records);
       }
+    return true;
   }
 
   namespace

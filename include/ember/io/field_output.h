@@ -57,9 +57,9 @@ namespace ember
     std::vector<std::pair<double, std::string>> pvd_records;
     std::vector<std::pair<double, std::string>> particle_records;
 
-    /** The particle view of the fields, if @p basis has particles. */
-    void
-    write_particles(const Basis<dim> &basis, const std::vector<std::unique_ptr<Physics<dim>>> &physics,
+    /** The particle view of the fields, if @p basis has particles; without a basis, the particles physics own. Whether there were any. */
+    bool
+    write_particles(const Basis<dim> *basis, const std::vector<std::unique_ptr<Physics<dim>>> &physics,
                     double time, unsigned int index, MPI_Comm comm);
     std::vector<dealii::XDMFEntry>            xdmf_entries;
   };

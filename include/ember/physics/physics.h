@@ -199,6 +199,15 @@ namespace ember
     {}
 
     /**
+     * Particles the physics itself evolves (a bonded particle model: its
+     * discs or spheres), with their fields, for particles_NNNN.pvtu; a
+     * physics on the scene's basis has none.
+     */
+    virtual void
+    add_own_particles(ParticleOutput<dim> & /*particles*/) const
+    {}
+
+    /**
      * Monitored values for the time series, with their units, the same on
      * every rank (values at the @p probes, null without a mesh basis, field
      * statistics, and counters of the work done: sub-steps, iterations).

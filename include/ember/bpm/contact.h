@@ -1,0 +1,128 @@
+#pragma once
+
+#include <ember/bpm/particles.h>
+
+#include <string>
+#include <vector>
+
+namespace ember::bpm
+{
+  template <int dim>
+  class NeighbourList;
+
+  /**
+   * Hertz contact between elastic spheres of one material, with the
+   * viscoelastic damping of LAMMPS' granular hertz/material: the normal
+   * force (4/3) E* a delta less eta_n0 a m* v_n, where delta is the overlap,
+   * a = sqrt(R* delta) the contact radius, m* and R* the reduced mass and
+   * radius, v_n the separating speed, 1/E* = 2 (1 - nu^2) / E. A wall is a
+   * sphere of infinite radius and mass of the same material.
+   */
+  struct HertzContact
+  {
+    double youngs_modulus = 0;
+    double poisson_ratio  = 0;
+    /** eta_n0 (1/s). */
+    double damping = 0;
+
+    /** E*. */
+    double
+    effective_modulus() const
+    {
+      return youngs_modulus / (2 * (1 - poisson_ratio * poisson_ratio));
+    }
+  };
+
+  /** A plane the particles stay on one side of: x[axis] >= position (side +1) or <= (side -1), moving at a speed. */
+  struct Wall
+  {
+    unsigned int axis;
+    double       position;
+    int          side;
+    double       velocity = 0;
+  };
+
+  /** The walls of a scene entry such as "z > -8; x < 40 moving -0.1"; @p path names the entry in messages. */
+  template <int dim>
+  std::vector<Wall>
+  parse_walls(const std::string &text, const std::string &path);
+
+  /**
+   * Forces between particles that touch and are not bonded, and between
+   * particles and walls, with the account of their energy: the elastic
+   * energy of the overlaps now, the energy damping dissipated and the work
+   * the moving walls did so far.
+   */
+  template <int dim>
+  class Contacts
+  {
+  public:
+    Contacts(const HertzContact &law, std::vector<Wall> walls);
+
+    /** Add the contact forces of the listed pairs and the walls; @p time_step weighs the damping's dissipation. */
+    void
+    add_forces(Particles<dim> &particles, const NeighbourList<dim> &list, double time_step);
+
+    /** Move the walls over @p time_step. */
+    void
+    move_walls(double time_step);
+
+    /** The elastic energy of the current overlaps (pairs and walls), at the positions of the last add_forces(). */
+    double
+    stored_energy() const
+    {
+      return stored;
+    }
+    double
+    dissipated_energy() const
+    {
+      return dissipated;
+    }
+    double
+    wall_work() const
+    {
+      return work_of_walls;
+    }
+    /** The number of touching pairs and particle-wall contacts at the last add_forces(). */
+    std::size_t
+    n_contacts() const
+    {
+      return touching;
+    }
+    double
+    largest_overlap() const
+    {
+      return deepest;
+    }
+    /** E*, 0 when particles do not touch (Contact/Model = none). */
+    double
+    effective_modulus() const
+    {
+      return modulus;
+    }
+    /** The largest normal stiffness dF/ddelta of a contact now, at an overlap of at least @p overlap. */
+    double
+    stiffness(double reduced_radius, double overlap) const;
+    const std::vector<Wall> &
+    wall_list() const
+    {
+      return walls;
+    }
+    void
+    restore_account(double dissipated_so_far, double wall_work_so_far, const std::vector<double> &wall_positions);
+
+  private:
+    /** The force on the second body along the normal at overlap @p delta and separating speed @p v_n. */
+    double
+    normal_force(double delta, double reduced_radius, double reduced_mass, double v_n, double time_step);
+
+    const double      modulus;
+    const double      damping;
+    std::vector<Wall> walls;
+    double            stored        = 0;
+    double            dissipated    = 0;
+    double            work_of_walls = 0;
+    std::size_t       touching      = 0;
+    double            deepest       = 0;
+  };
+} // namespace ember::bpm

@@ -1,0 +1,377 @@
+// The bond laws of the bonded particle model. The spring follows LAMMPS's
+// bond style bpm/spring and the plastic spring bpm/spring/plastic (Clemmer,
+// Monti & Lechman, Soft Matter 20 (2024) 1702); the Zener and Prony bonds
+// integrate each Maxwell arm exactly for a length that varies linearly over
+// the step (the recursive update of Kaliske & Rothert, Comput. Mech. 19
+// (1997) 228).
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <ember/base/input_error.h>
+#include <ember/base/patterns.h>
+#include <ember/base/scene.h>
+#include <ember/bpm/bond_law.h>
+
+#include <cmath>
+#include <sstream>
+
+namespace ember::bpm
+{
+  namespace
+  {
+    /**
+     * A linear spring, k (r - r0), optionally smoothed towards its breaking
+     * strain eps_c by w = 1 - ((r - r0) / (r0 eps_c))^8 so the force falls
+     * to zero where the bond breaks, with a dashpot gamma w along the bond:
+     * F = w (k (r - r0) + gamma dr/dt), positive in tension.
+     */
+    class Spring : public BondLaw
+    {
+    public:
+      Spring(const double k, const double gamma, const double smoothing_strain)
+        : k(k)
+        , gamma(gamma)
+        , smoothing_strain(smoothing_strain)
+      {}
+
+      std::string
+      name() const override
+      {
+        return "spring";
+      }
+
+      double
+      force(const BondStretch &s, double * /*state*/, double &dissipated) const override
+      {
+        const double w = smoothing(s.length, s.rest_length);
+        dissipated += gamma * w * s.rate * s.rate * s.time_step;
+        // Tension positive: a separating bond's dashpot pulls it together.
+        return w * (k * (s.length - s.rest_length) + gamma * s.rate);
+      }
+
+      double
+      stored_energy(const double length, const double rest_length, const double * /*state*/) const override
+      {
+        if (smoothing_strain == 0)
+          return 0.5 * k * (length - rest_length) * (length - rest_length);
+        // The integral of k x w(x) dx, held at its value where w reaches 0.
+        const double limit = rest_length * smoothing_strain;
+        const double x     = std::min(std::abs(length - rest_length), limit);
+        return k * (0.5 * x * x - std::pow(x, 10) / (10 * std::pow(limit, 8)));
+      }
+
+      double
+      stiffness() const override
+      {
+        return k;
+      }
+
+      double
+      damping() const override
+      {
+        return gamma;
+      }
+
+    private:
+      double
+      smoothing(const double length, const double rest_length) const
+      {
+        if (smoothing_strain == 0)
+          return 1;
+        const double e = (length - rest_length) / (rest_length * smoothing_strain);
+        return std::max(0.0, 1 - std::pow(e, 8));
+      }
+
+      const double k, gamma, smoothing_strain;
+    };
+
+    /**
+     * A spring k (r - r_eq) whose equilibrium length r_eq flows so that the
+     * elastic strain |r - r_eq| / r_eq never exceeds the yield strain: a
+     * perfectly plastic bond. History: r_eq.
+     */
+    class PlasticSpring : public BondLaw
+    {
+    public:
+      PlasticSpring(const double k, const double gamma, const double yield_strain)
+        : k(k)
+        , gamma(gamma)
+        , yield_strain(yield_strain)
+      {}
+
+      std::string
+      name() const override
+      {
+        return "plastic";
+      }
+
+      unsigned int
+      n_state() const override
+      {
+        return 1;
+      }
+
+      void
+      initialize(const double rest_length, double *state) const override
+      {
+        state[0] = rest_length;
+      }
+
+      double
+      force(const BondStretch &s, double *state, double &dissipated) const override
+      {
+        double &     r_eq    = state[0];
+        const double elastic = (s.length - r_eq) / r_eq;
+        if (std::abs(elastic) > yield_strain)
+          {
+            const double flowed = s.length / (1 + std::copysign(yield_strain, elastic));
+            // The spring holds k eps_y r_eq while the rest length moves.
+            dissipated += std::abs(k * yield_strain * 0.5 * (r_eq + flowed) * (flowed - r_eq));
+            r_eq = flowed;
+          }
+        dissipated += gamma * s.rate * s.rate * s.time_step;
+        return k * (s.length - r_eq) + gamma * s.rate;
+      }
+
+      double
+      stored_energy(const double length, const double /*rest_length*/, const double *state) const override
+      {
+        return 0.5 * k * (length - state[0]) * (length - state[0]);
+      }
+
+      double
+      stiffness() const override
+      {
+        return k;
+      }
+
+      double
+      damping() const override
+      {
+        return gamma;
+      }
+
+    private:
+      const double k, gamma, yield_strain;
+    };
+
+    /**
+     * A long-term spring k_inf (r - r0) in parallel with Maxwell arms (k_a,
+     * tau_a): a Zener (standard linear) solid with one arm, a Prony series
+     * with several. Over a step in which r varies linearly, an arm's force
+     * is exactly F <- F e^(-dt/tau) + k tau (1 - e^(-dt/tau)) (r - r_prev) / dt.
+     * History: the length at the previous evaluation, then each arm's force.
+     */
+    class MaxwellArms : public BondLaw
+    {
+    public:
+      MaxwellArms(std::string law, const double k_inf, std::vector<double> k_arm, std::vector<double> tau_arm)
+        : law(std::move(law))
+        , k_inf(k_inf)
+        , k_arm(std::move(k_arm))
+        , tau_arm(std::move(tau_arm))
+      {}
+
+      std::string
+      name() const override
+      {
+        return law;
+      }
+
+      unsigned int
+      n_state() const override
+      {
+        return 1 + k_arm.size();
+      }
+
+      void
+      initialize(const double rest_length, double *state) const override
+      {
+        state[0] = rest_length;
+        for (unsigned int a = 0; a < k_arm.size(); ++a)
+          state[1 + a] = 0;
+      }
+
+      double
+      force(const BondStretch &s, double *state, double &dissipated) const override
+      {
+        const double change = s.length - state[0];
+        double       total  = k_inf * (s.length - s.rest_length);
+        for (unsigned int a = 0; a < k_arm.size(); ++a)
+          {
+            double &     arm = state[1 + a];
+            const double old = arm;
+            arm              = advanced_arm_force(old, k_arm[a], tau_arm[a], change, s.time_step);
+            // Work done on the arm less the change of its stored energy:
+            // what its dashpot dissipated.
+            dissipated += 0.5 * (old + arm) * (change - (arm - old) / k_arm[a]);
+            total += arm;
+          }
+        state[0] = s.length;
+        return total;
+      }
+
+      double
+      stored_energy(const double length, const double rest_length, const double *state) const override
+      {
+        double energy = 0.5 * k_inf * (length - rest_length) * (length - rest_length);
+        for (unsigned int a = 0; a < k_arm.size(); ++a)
+          energy += state[1 + a] * state[1 + a] / (2 * k_arm[a]);
+        return energy;
+      }
+
+      double
+      stiffness() const override
+      {
+        double k = k_inf;
+        for (const double ka : k_arm)
+          k += ka;
+        return k;
+      }
+
+    private:
+      /** The arm's force after the length changed by @p change over @p dt (dt = 0: the instantaneous response). */
+      static double
+      advanced_arm_force(const double force, const double k, const double tau, const double change, const double dt)
+      {
+        if (dt == 0)
+          return force + k * change;
+        const double decay = std::exp(-dt / tau);
+        return force * decay + k * tau * (1 - decay) * change / dt;
+      }
+
+      const std::string         law;
+      const double              k_inf;
+      const std::vector<double> k_arm, tau_arm;
+    };
+
+    std::vector<double>
+    positive_list(const Scene &scene, const std::string &path)
+    {
+      std::vector<double> values;
+      for (const auto &text : scene.get_list(path))
+        {
+          std::size_t used  = 0;
+          double      value = 0;
+          try
+            {
+              value = std::stod(text, &used);
+            }
+          catch (const std::exception &)
+            {
+              used = 0;
+            }
+          if (used != text.size() || !(value > 0))
+            scene.fail(path, "'" + text + "' is not a positive number");
+          values.push_back(value);
+        }
+      return values;
+    }
+
+    std::unique_ptr<BondLaw>
+    maxwell_arms(const Scene &scene, const std::string &section, const std::string &law, const double k_inf)
+    {
+      const auto k_arm   = positive_list(scene, section + "/Arm stiffnesses");
+      const auto tau_arm = positive_list(scene, section + "/Relaxation times");
+      if (k_arm.size() != tau_arm.size())
+        scene.fail(section + "/Relaxation times",
+                   "gives " + std::to_string(tau_arm.size()) + " times for " + std::to_string(k_arm.size()) +
+                     " arm stiffnesses; each Maxwell arm needs both");
+      if (law == "zener" && k_arm.size() != 1)
+        scene.fail(section + "/Arm stiffnesses", "a zener bond has one Maxwell arm (a prony bond has several)");
+      if (k_arm.empty())
+        scene.fail(section + "/Arm stiffnesses", "a prony bond needs at least one Maxwell arm");
+      return maxwell_arms_law(law, k_inf, k_arm, tau_arm);
+    }
+  } // namespace
+
+  std::unique_ptr<BondLaw>
+  spring_law(const double k, const double gamma, const double smoothing_strain)
+  {
+    return std::make_unique<Spring>(k, gamma, smoothing_strain);
+  }
+
+  std::unique_ptr<BondLaw>
+  plastic_spring_law(const double k, const double gamma, const double yield_strain)
+  {
+    return std::make_unique<PlasticSpring>(k, gamma, yield_strain);
+  }
+
+  std::unique_ptr<BondLaw>
+  maxwell_arms_law(const std::string &name, const double k_inf, const std::vector<double> &k_arm,
+                   const std::vector<double> &tau_arm)
+  {
+    return std::make_unique<MaxwellArms>(name, k_inf, k_arm, tau_arm);
+  }
+
+  std::string
+  bond_law_names(const std::string &separator)
+  {
+    return "spring" + separator + "zener" + separator + "prony" + separator + "plastic";
+  }
+
+  void
+  declare_bond_type_parameters(dealii::ParameterHandler &prm)
+  {
+    using dealii::Patterns::Double;
+    prm.declare_entry("Law", "spring", dealii::Patterns::Selection(bond_law_names("|")),
+                      "The bond's axial force law: spring (linear, LAMMPS bpm/spring), zener (a spring in parallel "
+                      "with one Maxwell arm), prony (a spring in parallel with several Maxwell arms), plastic "
+                      "(perfectly plastic spring, LAMMPS bpm/spring/plastic).");
+    prm.declare_entry("Stiffness", "100", ember::Patterns::Positive(),
+                      "k of the spring (spring, plastic) or the long-term k_inf (zener, prony): force per length "
+                      "(N/m); must be positive. LAMMPS' bond_style harmonic K is k/2.");
+    prm.declare_entry("Damping", "0", Double(0),
+                      "gamma of the dashpot along a spring or plastic bond (N s/m); >= 0.");
+    prm.declare_entry("Smoothing", "false", dealii::Patterns::Bool(),
+                      "Whether a spring bond that breaks at a strain softens as w = 1 - (strain / breakage "
+                      "strain)^8, so that its force reaches zero where it breaks (LAMMPS bpm/spring smooth yes).");
+    prm.declare_entry("Arm stiffnesses", "", dealii::Patterns::List(dealii::Patterns::Anything()),
+                      "The Maxwell arms' spring constants k_a (N/m), comma-separated: one for zener, one or more "
+                      "for prony.");
+    prm.declare_entry("Relaxation times", "", dealii::Patterns::List(dealii::Patterns::Anything()),
+                      "The Maxwell arms' relaxation times tau_a (s), in the order of Arm stiffnesses.");
+    prm.declare_entry("Yield strain", "0.01", ember::Patterns::Positive(),
+                      "The largest elastic strain |r - r_eq| / r_eq of a plastic bond; beyond it the rest length "
+                      "flows.");
+    prm.declare_entry("Breakage", "none", dealii::Patterns::Selection("none|strain|force|energy"),
+                      "When a bond breaks: never, at a tensile strain (r - r0) / r0, at a tensile force, or at a "
+                      "stored energy past Breakage limit.");
+    prm.declare_entry("Breakage limit", "0.1", ember::Patterns::Positive(),
+                      "The strain (1), tensile force (N) or stored energy (J) at which a bond breaks.");
+  }
+
+  BondType
+  bond_type_from_scene(const Scene &scene, const std::string &section, const std::string &name)
+  {
+    BondType type;
+    type.name                    = name;
+    const std::string criterion  = scene.get(section + "/Breakage");
+    type.breakage.limit          = scene.get_positive_double(section + "/Breakage limit");
+    type.breakage.criterion      = criterion == "strain" ? BondBreakage::Criterion::strain :
+                                   criterion == "force"  ? BondBreakage::Criterion::force :
+                                   criterion == "energy" ? BondBreakage::Criterion::energy :
+                                                           BondBreakage::Criterion::none;
+    const std::string law   = scene.get(section + "/Law");
+    const double      k     = scene.get_positive_double(section + "/Stiffness");
+    const double      gamma = scene.get_nonnegative_double(section + "/Damping");
+    if (law == "spring")
+      {
+        const bool smoothing = scene.get_bool(section + "/Smoothing");
+        if (smoothing && type.breakage.criterion != BondBreakage::Criterion::strain)
+          scene.fail(section + "/Smoothing", "smooths towards the breakage strain: it needs Breakage = strain");
+        type.law = spring_law(k, gamma, smoothing ? type.breakage.limit : 0.0);
+      }
+    else if (law == "plastic")
+      type.law = plastic_spring_law(k, gamma, scene.get_positive_double(section + "/Yield strain"));
+    else if (law == "zener" || law == "prony")
+      {
+        if (gamma > 0)
+          scene.fail(section + "/Damping", "a " + law + " bond dissipates in its Maxwell arms; its Damping must be 0");
+        type.law = maxwell_arms(scene, section, law, k);
+      }
+    else
+      scene.fail(section + "/Law", "'" + law + "' is not a bond law; the laws are " + bond_law_names(", "));
+    return type;
+  }
+} // namespace ember::bpm

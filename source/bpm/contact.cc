@@ -1,0 +1,136 @@
+#include <ember/base/input_error.h>
+#include <ember/bpm/contact.h>
+#include <ember/bpm/neighbour_list.h>
+
+#include <cmath>
+#include <sstream>
+
+namespace ember::bpm
+{
+  template <int dim>
+  std::vector<Wall>
+  parse_walls(const std::string &text, const std::string &path)
+  {
+    std::vector<Wall> walls;
+    std::stringstream entries(text);
+    std::string       entry;
+    while (std::getline(entries, entry, ';'))
+      {
+        std::stringstream words(entry);
+        std::string       axis, relation, moving;
+        Wall              wall;
+        if (!(words >> axis))
+          continue;
+        const std::string usage = path + ": the wall '" + entry +
+                                  "' is not of the form '<x|y" + (dim == 3 ? "|z" : "") +
+                                  "> <'>'|'<'> <position> [moving <speed>]'";
+        require_input(axis.size() == 1 && axis[0] >= 'x' && axis[0] < 'x' + dim, usage);
+        wall.axis = axis[0] - 'x';
+        require_input(bool(words >> relation >> wall.position) && (relation == ">" || relation == "<"), usage);
+        wall.side = relation == ">" ? 1 : -1;
+        if (words >> moving)
+          require_input(moving == "moving" && bool(words >> wall.velocity), usage);
+        std::string rest;
+        require_input(!(words >> rest), usage);
+        walls.push_back(wall);
+      }
+    return walls;
+  }
+
+  template <int dim>
+  Contacts<dim>::Contacts(const HertzContact &law, std::vector<Wall> walls)
+    : modulus(law.effective_modulus())
+    , damping(law.damping)
+    , walls(std::move(walls))
+  {}
+
+  template <int dim>
+  double
+  Contacts<dim>::normal_force(const double delta, const double reduced_radius, const double reduced_mass,
+                              const double v_n, const double time_step)
+  {
+    const double a = std::sqrt(reduced_radius * delta);
+    const double c = damping * a * reduced_mass;
+    stored += 0.4 * (4.0 / 3.0) * modulus * a * delta * delta;
+    dissipated += c * v_n * v_n * time_step;
+    deepest = std::max(deepest, delta);
+    ++touching;
+    return (4.0 / 3.0) * modulus * a * delta - c * v_n;
+  }
+
+  template <int dim>
+  void
+  Contacts<dim>::add_forces(Particles<dim> &particles, const NeighbourList<dim> &list, const double time_step)
+  {
+    auto &      x = particles.position;
+    auto &      v = particles.velocity;
+    auto &      f = particles.force;
+    const auto &r = particles.radius;
+    const auto &m = particles.mass;
+    stored        = 0;
+    touching      = 0;
+    deepest       = 0;
+    const auto &first = list.first(), &neighbour = list.neighbours();
+    for (std::size_t i = 0; i + 1 < first.size(); ++i)
+      for (unsigned int k = first[i]; k < first[i + 1]; ++k)
+        {
+          const unsigned int j     = neighbour[k];
+          const auto         d     = x[j] - x[i];
+          const double       reach = r[i] + r[j];
+          const double       dd    = d.norm_square();
+          if (dd >= reach * reach)
+            continue;
+          const double distance = std::sqrt(dd);
+          const auto   normal   = d / distance;
+          const double force    = normal_force(reach - distance, r[i] * r[j] / reach, m[i] * m[j] / (m[i] + m[j]),
+                                            normal * (v[j] - v[i]), time_step);
+          f[j] += force * normal;
+          f[i] -= force * normal;
+        }
+    for (const Wall &wall : walls)
+      for (std::size_t i = 0; i < x.size(); ++i)
+        {
+          const double delta = r[i] - wall.side * (x[i][wall.axis] - wall.position);
+          if (delta <= 0)
+            continue;
+          const double force = normal_force(delta, r[i], m[i], wall.side * (v[i][wall.axis] - wall.velocity), time_step);
+          f[i][wall.axis] += wall.side * force;
+          // What a moving wall pushes into the particles.
+          work_of_walls += wall.side * force * wall.velocity * time_step;
+        }
+  }
+
+  template <int dim>
+  void
+  Contacts<dim>::move_walls(const double time_step)
+  {
+    for (Wall &wall : walls)
+      wall.position += wall.velocity * time_step;
+  }
+
+  template <int dim>
+  double
+  Contacts<dim>::stiffness(const double reduced_radius, const double overlap) const
+  {
+    return 2 * modulus * std::sqrt(reduced_radius * std::max(overlap, deepest));
+  }
+
+  template <int dim>
+  void
+  Contacts<dim>::restore_account(const double dissipated_so_far, const double wall_work_so_far,
+                                 const std::vector<double> &wall_positions)
+  {
+    dissipated    = dissipated_so_far;
+    work_of_walls = wall_work_so_far;
+    require_input(wall_positions.size() == walls.size(), "the checkpoint has another number of walls than the scene");
+    for (std::size_t w = 0; w < walls.size(); ++w)
+      walls[w].position = wall_positions[w];
+  }
+
+  template std::vector<Wall>
+  parse_walls<2>(const std::string &, const std::string &);
+  template std::vector<Wall>
+  parse_walls<3>(const std::string &, const std::string &);
+  template class Contacts<2>;
+  template class Contacts<3>;
+} // namespace ember::bpm

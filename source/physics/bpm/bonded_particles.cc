@@ -1,0 +1,436 @@
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <ember/base/input_error.h>
+#include <ember/base/patterns.h>
+#include <ember/base/scene.h>
+#include <ember/bpm/aggregate.h>
+#include <ember/bpm/bonded_particle_system.h>
+#include <ember/geometry/domain.h>
+#include <ember/physics/bpm/bonded_particles.h>
+#include <ember/physics/registry.h>
+
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+
+namespace ember
+{
+  namespace
+  {
+    /** The three bond types, as the scene's subsections of BPM/Bonds name them, in bpm::bond_types' order. */
+    const char *const bond_type_sections[] = {"Grain", "Binder", "Interface"};
+
+    void
+    declare_aggregate_parameters(dealii::ParameterHandler &prm)
+    {
+      using namespace dealii::Patterns;
+      prm.enter_subsection("Aggregate");
+      prm.declare_entry("Type", "lattice block", Selection("lattice block|points"),
+                        "How the particles are made: a block filled with a lattice, or the listed Points.");
+      prm.declare_entry("Lattice", "simple cubic",
+                        Selection(bpm::lattice_names(2, "|") + "|" + bpm::lattice_names(3, "|")),
+                        "The lattice of a block: square or hexagonal in 2d, simple cubic or face-centred cubic "
+                        "in 3d.");
+      prm.declare_entry("Spacing", "1", ember::Patterns::Positive(),
+                        "The nearest-neighbour distance of the lattice (m).");
+      prm.declare_entry("Block minimum", "0, 0, 0", ember::Patterns::coordinates(),
+                        "The lower corner of the block (m); the first site sits there.");
+      prm.declare_entry("Block maximum", "10, 10, 10", ember::Patterns::coordinates(),
+                        "The upper corner of the block (m); sites on it are included.");
+      prm.declare_entry("Points", "", ember::Patterns::points(),
+                        "Type = points: the particles' centres, separated by ';'.");
+      prm.declare_entry("Velocities", "", ember::Patterns::points(),
+                        "Type = points: each particle's initial velocity (m/s), in the order of Points; empty: "
+                        "Initial velocity for all.");
+      prm.declare_entry("Initial velocity", "0, 0, 0", ember::Patterns::coordinates(),
+                        "The velocity every particle starts with (m/s), unless Velocities gives them.");
+      prm.declare_entry("Particle diameter", "1", ember::Patterns::Positive(), "Every particle's diameter (m).");
+      prm.declare_entry("Density", "1.9", ember::Patterns::Positive(),
+                        "The particles' density (kg/m^3): a sphere's mass is rho pi d^3 / 6, a disc's (per unit "
+                        "thickness) rho pi d^2 / 4.");
+      prm.leave_subsection();
+    }
+
+    void
+    declare_bond_parameters(dealii::ParameterHandler &prm)
+    {
+      prm.enter_subsection("Bonds");
+      prm.declare_entry("Minimum distance", "0.9", ember::Patterns::Positive(),
+                        "Particles closer than this are not bonded (m).");
+      prm.declare_entry("Maximum distance", "1.1", dealii::Patterns::Double(0),
+                        "Every pair of particles within [Minimum distance, Maximum distance] is bonded at its "
+                        "initial distance (m); 0: no bonds.");
+      for (const char *section : bond_type_sections)
+        {
+          prm.enter_subsection(section);
+          bpm::declare_bond_type_parameters(prm);
+          prm.leave_subsection();
+        }
+      prm.leave_subsection();
+    }
+
+    void
+    declare_contact_parameters(dealii::ParameterHandler &prm)
+    {
+      using namespace dealii::Patterns;
+      prm.enter_subsection("Contact");
+      prm.declare_entry("Model", "hertz", Selection("hertz|none"),
+                        "Forces between unbonded particles that touch and with the walls: Hertz with viscoelastic "
+                        "damping (LAMMPS granular hertz/material), or none.");
+      prm.declare_entry("Young's modulus", "1e4", ember::Patterns::Positive(), "E of the particles (Pa).");
+      prm.declare_entry("Poisson ratio", "0.3", Double(-1, 0.5), "nu of the particles.");
+      prm.declare_entry("Damping", "0", Double(0),
+                        "eta_n0 of the normal damping force eta_n0 a m* v_n (1/s), a the contact radius.");
+      prm.declare_entry("Neighbour skin", "0.3", ember::Patterns::Positive(),
+                        "How much farther than touching the neighbour list looks (m); it is rebuilt when a "
+                        "particle has moved half of it.");
+      prm.leave_subsection();
+    }
+
+    template <int dim>
+    dealii::Tensor<1, dim>
+    vector_of(const Scene &scene, const std::string &path)
+    {
+      const auto values = scene.get_list(path);
+      if (values.size() != dim)
+        scene.fail(path, "needs " + std::to_string(dim) + " coordinates in a " + std::to_string(dim) + "d scene");
+      return scene.get_vector<dim>(path);
+    }
+  } // namespace
+
+  template <int dim>
+  void
+  BondedParticles<dim>::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    prm.enter_subsection("BPM");
+    prm.declare_entry("Time step", "0", dealii::Patterns::Double(0),
+                      "The velocity-Verlet step (s); 0: the stable step from the stiffest bond or contact times "
+                      "Time step safety, refreshed at each step of the clock.");
+    prm.declare_entry("Time step safety", "0.5", dealii::Patterns::Double(0, 1),
+                      "The fraction of the stable step taken when Time step is 0.");
+    prm.declare_entry("Walls", "", dealii::Patterns::Anything(),
+                      "Planes the particles stay on one side of, separated by ';', each '<axis> <'>'|'<'> "
+                      "<position> [moving <speed>]': 'z > -8' keeps the particles above z = -8. A wall touches "
+                      "with the Hertz law of Contact.");
+    prm.declare_entry("Monitor particles", "", dealii::Patterns::List(dealii::Patterns::Integer(0)),
+                      "Particles (by index, in the order they were made) whose position and velocity the time "
+                      "series records.");
+    declare_aggregate_parameters(prm);
+    declare_bond_parameters(prm);
+    declare_contact_parameters(prm);
+    prm.leave_subsection();
+  }
+
+  template <int dim>
+  std::vector<std::string>
+  BondedParticles<dim>::provided_fields()
+  {
+    return {};
+  }
+
+  template <int dim>
+  std::vector<FieldRequirement>
+  BondedParticles<dim>::required_fields(const std::set<std::string> &)
+  {
+    return {};
+  }
+
+  template <int dim>
+  BondedParticles<dim>::BondedParticles(const SimulationContext<dim> &context)
+    : context(context)
+  {
+    const Scene &scene = context.scene;
+    require_input(dealii::Utilities::MPI::n_mpi_processes(context.domain.communicator()) == 1,
+                  "Physics/Enabled: bpm runs on one MPI rank in this version (the particles are not yet "
+                  "distributed); run it without mpirun");
+    for (const char *checkpoints : {"Output/Checkpoint interval", "Output/Checkpoint wall interval"})
+      if (scene.is_set(checkpoints))
+        scene.fail(checkpoints, "bpm does not write checkpoints yet");
+    fixed_step = scene.get_nonnegative_double("BPM/Time step");
+    safety     = scene.get_double("BPM/Time step safety");
+    if (fixed_step == 0 && !(safety > 0))
+      scene.fail("BPM/Time step safety", "must be positive when the step is the stable step (Time step = 0)");
+  }
+
+  template <int dim>
+  BondedParticles<dim>::~BondedParticles() = default;
+
+  template <int dim>
+  std::string
+  BondedParticles<dim>::name() const
+  {
+    return "bpm";
+  }
+
+  template <int dim>
+  bool
+  BondedParticles<dim>::needs_basis() const
+  {
+    return false;
+  }
+
+  template <int dim>
+  bool
+  BondedParticles<dim>::is_transient() const
+  {
+    return true;
+  }
+
+  template <int dim>
+  StepKind
+  BondedParticles<dim>::step_kind() const
+  {
+    return StepKind::explicit_dynamics;
+  }
+
+  template <int dim>
+  std::string
+  BondedParticles<dim>::describe_step() const
+  {
+    return "velocity-Verlet sub-steps of bonded particles (bonds, Hertz contacts, walls)";
+  }
+
+  template <int dim>
+  void
+  BondedParticles<dim>::create_particles()
+  {
+    const Scene &     scene    = context.scene;
+    const std::string section  = "BPM/Aggregate/";
+    const double      radius   = 0.5 * scene.get_positive_double(section + "Particle diameter");
+    const double      density  = scene.get_positive_double(section + "Density");
+    const auto        velocity = vector_of<dim>(scene, section + "Initial velocity");
+    std::vector<dealii::Tensor<1, dim>> centres, velocities;
+    if (scene.get(section + "Type") == "lattice block")
+      {
+        const std::string lattice = scene.get(section + "Lattice");
+        if ((dim == 2) != (lattice == "square" || lattice == "hexagonal"))
+          scene.fail(section + "Lattice", "'" + lattice + "' is not a lattice in " + std::to_string(dim) +
+                                            "d; the lattices are " + bpm::lattice_names(dim, ", "));
+        const auto low = vector_of<dim>(scene, section + "Block minimum"), high = vector_of<dim>(scene, section + "Block maximum");
+        for (unsigned int d = 0; d < dim; ++d)
+          if (high[d] < low[d])
+            scene.fail(section + "Block maximum", "lies below Block minimum");
+        centres = bpm::lattice_sites<dim>(lattice, scene.get_positive_double(section + "Spacing"), low, high);
+      }
+    else
+      {
+        for (const auto &p : scene.get_points<dim>(section + "Points"))
+          centres.push_back(p);
+        for (const auto &p : scene.get_points<dim>(section + "Velocities"))
+          velocities.push_back(p);
+        if (!velocities.empty() && velocities.size() != centres.size())
+          scene.fail(section + "Velocities", "gives " + std::to_string(velocities.size()) + " velocities for " +
+                                               std::to_string(centres.size()) + " Points");
+      }
+    if (centres.empty())
+      scene.fail(section + "Type", "makes no particles");
+    bpm::Particles<dim> particles;
+    for (std::size_t i = 0; i < centres.size(); ++i)
+      particles.add(centres[i], velocities.empty() ? velocity : velocities[i], radius, density, bpm::Phase::grain, 0);
+
+    const std::string contact = "BPM/Contact/";
+    bpm::HertzContact law;
+    if (scene.get(contact + "Model") == "hertz")
+      {
+        law.youngs_modulus = scene.get_positive_double(contact + "Young's modulus");
+        law.poisson_ratio  = scene.get_double(contact + "Poisson ratio");
+        law.damping        = scene.get_nonnegative_double(contact + "Damping");
+      }
+    auto walls = bpm::parse_walls<dim>(scene.get("BPM/Walls"), scene.where("BPM/Walls"));
+    if (!walls.empty() && law.youngs_modulus == 0)
+      scene.fail("BPM/Walls", "walls touch by the Hertz law: they need Contact/Model = hertz");
+    std::vector<bpm::BondType> types;
+    for (const char *section_name : bond_type_sections)
+      types.push_back(bpm::bond_type_from_scene(scene, std::string("BPM/Bonds/") + section_name, section_name));
+    auto bonds = std::make_unique<bpm::Bonds<dim>>(std::move(types), particles.size());
+    system     = std::make_unique<bpm::BondedParticleSystem<dim>>(
+      std::move(particles), std::move(bonds), std::make_unique<bpm::Contacts<dim>>(law, std::move(walls)),
+      scene.get_positive_double(contact + "Neighbour skin"));
+  }
+
+  template <int dim>
+  void
+  BondedParticles<dim>::create_bonds()
+  {
+    const Scene &scene   = context.scene;
+    const double longest = scene.get_nonnegative_double("BPM/Bonds/Maximum distance");
+    if (longest == 0)
+      return;
+    const double shortest = scene.get_positive_double("BPM/Bonds/Minimum distance");
+    if (shortest > longest)
+      scene.fail("BPM/Bonds/Minimum distance", "exceeds Maximum distance");
+    bpm::bond_close_pairs(system->particles(), shortest, longest, system->bonds());
+  }
+
+  template <int dim>
+  void
+  BondedParticles<dim>::setup()
+  {
+    create_particles();
+    create_bonds();
+    for (const auto &index : context.scene.get_list("BPM/Monitor particles"))
+      if (std::stoul(index) >= system->particles().size())
+        context.scene.fail("BPM/Monitor particles", "particle " + index + " does not exist: there are " +
+                                                      std::to_string(system->particles().size()));
+    context.log << "BPM: " << system->particles().size() << " particles, " << system->bonds().n_made() << " bonds"
+                << std::endl;
+  }
+
+  template <int dim>
+  void
+  BondedParticles<dim>::initialize(const double start_time)
+  {
+    system->start(start_time);
+  }
+
+  template <int dim>
+  void
+  BondedParticles<dim>::save_state(StateArchive &) const
+  {
+    // The constructor refuses scenes that ask for checkpoints.
+    throw RunError("bpm does not write checkpoints yet");
+  }
+
+  template <int dim>
+  void
+  BondedParticles<dim>::load_state(const StateArchive &)
+  {
+    throw InputError("bpm cannot resume from a checkpoint yet");
+  }
+
+  template <int dim>
+  void
+  BondedParticles<dim>::advance(const double time, const double time_step)
+  {
+    dealii::TimerOutput::Scope scope(context.timer, "bpm: steps");
+    const double stable = fixed_step > 0 ? fixed_step : system->stable_step(safety);
+    const double n      = std::ceil(time_step / stable * (1 - 1e-12));
+    if (!(n < 1e8))
+      throw RunError("bpm: the step " + std::to_string(time_step) + " s at t = " + std::to_string(time) +
+                     " s needs more than 1e8 sub-steps of " + std::to_string(stable) +
+                     " s (a particle moves too fast for its bonds or contacts)");
+    const unsigned long sub_steps = std::max(1.0, n);
+    last_step                     = time_step / sub_steps;
+    shortest_step                 = shortest_step == 0 ? last_step : std::min(shortest_step, last_step);
+    for (unsigned long s = 0; s < sub_steps; ++s)
+      system->step(time + s * last_step, last_step);
+    const double error = system->energy_error();
+    if (!std::isfinite(error))
+      throw RunError("bpm: the energy is no longer finite at t = " + std::to_string(time + time_step) +
+                     " s; the step " + std::to_string(last_step) + " s exceeds what the bonds and contacts allow");
+    largest_energy_error = std::max(largest_energy_error, error);
+    if (first_break_time < 0 && !system->bonds().broken().empty())
+      first_break_time = system->bonds().broken().front().time;
+  }
+
+  template <int dim>
+  dealii::types::global_dof_index
+  BondedParticles<dim>::n_unknowns() const
+  {
+    return dim * system->particles().size();
+  }
+
+  template <int dim>
+  void
+  BondedParticles<dim>::add_own_particles(ParticleOutput<dim> &output) const
+  {
+    const auto &                    p = system->particles();
+    std::vector<dealii::Point<dim>> positions(p.size());
+    std::vector<double>             radius(p.radius), speed(p.size()), bonds(p.size()), phase(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i)
+      {
+        positions[i] = dealii::Point<dim>(p.position[i]);
+        speed[i]     = p.velocity[i].norm();
+        bonds[i]     = system->bonds().partners(i).size();
+        phase[i]     = static_cast<double>(p.phase[i]);
+      }
+    output.set_positions(positions);
+    output.add_field("radius", radius);
+    output.add_field("speed", speed);
+    output.add_field("bonds", bonds);
+    output.add_field("phase", phase);
+  }
+
+  template <int dim>
+  std::vector<MonitoredValue>
+  BondedParticles<dim>::monitored_values(const Probes<dim> *) const
+  {
+    const bpm::EnergyAccount e = system->energies();
+    std::vector<MonitoredValue> values{
+      {"kinetic_energy", e.kinetic, "J"},
+      {"bond_energy", e.bonds_stored, "J"},
+      {"contact_energy", e.contacts_stored, "J"},
+      {"dissipated_energy", e.bonds_dissipated + e.contacts_dissipated, "J"},
+      {"released_energy", e.released, "J"},
+      {"wall_work", e.wall_work, "J"},
+      {"energy_error", system->energy_error(), "1"},
+      {"broken_bonds", double(system->bonds().broken().size()), "1"},
+      {"contacts", double(system->contacts().n_contacts()), "1"},
+      {"largest_overlap", system->contacts().largest_overlap(), "m"},
+      {"bpm_sub_steps", double(system->n_steps()), "1", MonitoredValue::Kind::counter}};
+    const char *axis = "xyz";
+    for (const auto &index : context.scene.get_list("BPM/Monitor particles"))
+      {
+        const unsigned long i = std::stoul(index);
+        for (unsigned int d = 0; d < dim; ++d)
+          values.emplace_back("particle_" + index + "_" + axis[d], system->particles().position[i][d], "m");
+        for (unsigned int d = 0; d < dim; ++d)
+          values.emplace_back("particle_" + index + "_v" + axis[d], system->particles().velocity[i][d], "m/s");
+      }
+    return values;
+  }
+
+  template <int dim>
+  void
+  BondedParticles<dim>::write_broken_bonds() const
+  {
+    std::ofstream out(context.output_directory + "/broken_bonds.csv");
+    out << "time,type,first,second,x,y" << (dim == 3 ? ",z" : "") << '\n' << std::setprecision(10);
+    for (const auto &b : system->bonds().broken())
+      {
+        out << b.time << ',' << bond_type_sections[b.type] << ',' << b.first << ',' << b.second;
+        for (unsigned int d = 0; d < dim; ++d)
+          out << ',' << b.place[d];
+        out << '\n';
+      }
+  }
+
+  template <int dim>
+  void
+  BondedParticles<dim>::write_results(JsonValue &results) const
+  {
+    const bpm::EnergyAccount e = system->energies();
+    const auto &             bonds = system->bonds();
+    results["particles"]           = system->particles().size();
+    results["bonds"]               = bonds.n_made();
+    results["intact_bonds"]        = bonds.n_intact();
+    results["broken_bonds"]        = bonds.broken().size();
+    results["broken_bond_fraction"] = bonds.n_made() > 0 ? double(bonds.broken().size()) / bonds.n_made() : 0.0;
+    if (first_break_time >= 0)
+      results["first_break_time"] = first_break_time;
+    results["time_steps"]        = system->n_steps();
+    results["sub_step"]          = last_step;
+    results["shortest_sub_step"] = shortest_step;
+    results["neighbour_builds"]  = system->neighbour_list().n_builds();
+    results["contacts"]          = system->contacts().n_contacts();
+    results["largest_overlap"]   = system->contacts().largest_overlap();
+    results["kinetic_energy"]    = e.kinetic;
+    results["bond_energy"]       = e.bonds_stored;
+    results["contact_energy"]    = e.contacts_stored;
+    results["dissipated_energy"] = e.bonds_dissipated + e.contacts_dissipated;
+    results["released_energy"]   = e.released;
+    results["wall_work"]         = e.wall_work;
+    results["energy_error"]      = largest_energy_error;
+    if (dealii::Utilities::MPI::this_mpi_process(context.domain.communicator()) == 0)
+      write_broken_bonds();
+  }
+
+  template class BondedParticles<2>;
+  template class BondedParticles<3>;
+
+  EMBER_REGISTER_PHYSICS(BondedParticles,
+                         "bpm",
+                         "Mesoscale bonded particle model: discs or spheres bonded by spring, Zener, Prony or "
+                         "plastic bonds that break, Hertz contact and walls, velocity Verlet.")
+} // namespace ember

@@ -1,0 +1,1 @@
+ember_pickup_tests(quick)
