@@ -105,7 +105,7 @@ namespace ember::bpm
     for (const double r : particles.radius)
       largest = std::max(largest, r);
     NeighbourList<dim> candidates(longest - 2 * largest);
-    candidates.update(particles, bonds, true);
+    candidates.build(particles, bonds);
     const auto &first = candidates.first(), &neighbour = candidates.neighbours();
     for (std::size_t i = 0; i + 1 < first.size(); ++i)
       for (unsigned int k = first[i]; k < first[i + 1]; ++k)
@@ -118,7 +118,7 @@ namespace ember::bpm
                                   particles.grain[i] == particles.grain[j];
           const bool in_binder  = particles.phase[i] == Phase::binder && particles.phase[j] == Phase::binder;
           const unsigned int type = same_grain ? bond_types::grain : in_binder ? bond_types::binder : bond_types::interface;
-          bonds.add(i, j, type, distance);
+          bonds.add(particles.global_id[i], particles.global_id[j], type, distance);
         }
   }
 

@@ -1,5 +1,7 @@
 #include <ember/bpm/bonded_particle_system.h>
 
+#include <deal.II/base/mpi.h>
+
 #include <cmath>
 #include <limits>
 
@@ -11,6 +13,8 @@ namespace ember::bpm
                       const unsigned int g)
   {
     const double volume = dim == 2 ? M_PI * r * r : 4.0 / 3.0 * M_PI * r * r * r;
+    global_id.push_back(position.size());
+    ++n_owned;
     position.push_back(x);
     velocity.push_back(v);
     force.emplace_back();
@@ -22,11 +26,40 @@ namespace ember::bpm
   }
 
   template <int dim>
+  void
+  Particles<dim>::append_copy(const Particles &from, const std::size_t i)
+  {
+    global_id.push_back(from.global_id[i]);
+    position.push_back(from.position[i]);
+    velocity.push_back(from.velocity[i]);
+    force.push_back(from.force[i]);
+    mass.push_back(from.mass[i]);
+    inverse_mass.push_back(from.inverse_mass[i]);
+    radius.push_back(from.radius[i]);
+    phase.push_back(from.phase[i]);
+    grain.push_back(from.grain[i]);
+  }
+
+  template <int dim>
+  void
+  Particles<dim>::keep_only(const std::vector<bool> &keep)
+  {
+    Particles kept;
+    for (std::size_t i = 0; i < size(); ++i)
+      if (keep[i])
+        {
+          kept.append_copy(*this, i);
+          kept.n_owned += i < n_owned;
+        }
+    *this = std::move(kept);
+  }
+
+  template <int dim>
   double
   Particles<dim>::kinetic_energy() const
   {
     double energy = 0;
-    for (std::size_t i = 0; i < size(); ++i)
+    for (std::size_t i = 0; i < n_owned; ++i)
       energy += 0.5 * mass[i] * velocity[i].norm_square();
     return energy;
   }
@@ -36,38 +69,100 @@ namespace ember::bpm
   Particles<dim>::largest_speed() const
   {
     double fastest = 0;
-    for (const auto &v : velocity)
-      fastest = std::max(fastest, v.norm_square());
+    for (std::size_t i = 0; i < n_owned; ++i)
+      fastest = std::max(fastest, velocity[i].norm_square());
     return std::sqrt(fastest);
   }
 
   template <int dim>
-  BondedParticleSystem<dim>::BondedParticleSystem(Particles<dim> particles, std::unique_ptr<Bonds<dim>> bonds,
-                                                  std::unique_ptr<Contacts<dim>> contacts, const double skin)
-    : state(std::move(particles))
+  BondedParticleSystem<dim>::BondedParticleSystem(Particles<dim> all, std::unique_ptr<Bonds<dim>> bonds,
+                                                  std::unique_ptr<Contacts<dim>> contacts, const double skin,
+                                                  MPI_Comm comm)
+    : state(std::move(all))
     , bond_set(std::move(bonds))
     , contact_set(std::move(contacts))
     , list(skin)
-  {}
+    , ranks(comm)
+    , skin(skin)
+    , local_of_global(state.size(), not_local)
+  {
+    for (const double r : state.radius)
+      largest_radius = std::max(largest_radius, r);
+  }
+
+  template <int dim>
+  void
+  BondedParticleSystem<dim>::rebuild()
+  {
+    // The ghosts go; owned particles that crossed a cut go to their rank.
+    std::vector<bool> owned(state.size(), false);
+    std::fill(owned.begin(), owned.begin() + state.n_owned, true);
+    state.keep_only(owned);
+    ranks.migrate(state, *bond_set);
+    // Ghosts as far as a contact or a bond can reach until the next rebuild
+    // (each end moves less than half a skin until then).
+    const MPI_Comm comm  = ranks.communicator();
+    const double   reach = dealii::Utilities::MPI::max(bond_set->longest(state), comm);
+    ranks.make_ghosts(state, std::max(2 * largest_radius, reach) + skin);
+    for (std::size_t i = 0; i < state.size(); ++i)
+      local_of_global[state.global_id[i]] = i;
+    bond_set->localize(state, local_of_global);
+    list.build(state, *bond_set);
+  }
+
+  template <int dim>
+  BondedParticleSystem<dim>::~BondedParticleSystem()
+  {
+    if (motion_request != MPI_REQUEST_NULL)
+      MPI_Wait(&motion_request, MPI_STATUS_IGNORE);
+  }
+
+  template <int dim>
+  bool
+  BondedParticleSystem<dim>::rebuild_is_due(const bool touching)
+  {
+    if (motion_request == MPI_REQUEST_NULL)
+      return true;
+    MPI_Wait(&motion_request, MPI_STATUS_IGNORE);
+    // A bond broke in the last step: its particles may touch. And a
+    // particle may move farther in this step than in the last, but not
+    // twice as far at a stable step: then the list is rebuilt before any
+    // particle can have moved half a skin.
+    const bool broke = motion_everywhere[0] > 0;
+    return (touching && broke) || motion_everywhere[1] + 2 * motion_everywhere[2] >= 0.5 * skin;
+  }
 
   template <int dim>
   void
   BondedParticleSystem<dim>::compute_forces(const double time_step, const double time)
   {
+    ranks.update_ghosts(state);
     const bool touching = contact_set->effective_modulus() > 0;
-    if (touching)
-      list.update(state, *bond_set, broken_last > 0);
+    if (rebuild_is_due(touching))
+      {
+        std::fill(local_of_global.begin(), local_of_global.end(), not_local);
+        rebuild();
+      }
     for (auto &f : state.force)
       f = 0;
-    broken_last = bond_set->add_forces(state, time_step, time);
+    const unsigned int broke = bond_set->add_forces(state, time_step, time);
     if (touching)
       contact_set->add_forces(state, list, time_step);
+    // What the next step's rebuild decision needs from every rank, reduced
+    // while that step drifts: whether a bond broke, how far a particle has
+    // moved since the last build, how far one moved in this step.
+    motion_here[0] = broke > 0 ? 1 : 0;
+    motion_here[1] = list.largest_displacement(state);
+    motion_here[2] = time_step * state.largest_speed();
+    MPI_Iallreduce(motion_here, motion_everywhere, 3, MPI_DOUBLE, MPI_MAX, ranks.communicator(), &motion_request);
   }
 
   template <int dim>
   void
   BondedParticleSystem<dim>::start(const double time)
   {
+    ranks.cut(state);
+    ranks.keep_owned(state);
     compute_forces(0, time);
     energy_at_start = energies().total();
     largest_energy  = energy_at_start;
@@ -77,19 +172,19 @@ namespace ember::bpm
   void
   BondedParticleSystem<dim>::step(const double time, const double time_step)
   {
-    auto &      x        = state.position;
-    auto &      v        = state.velocity;
-    const auto &f        = state.force;
-    const auto &inv_mass = state.inverse_mass;
-    const double half    = 0.5 * time_step;
-    for (std::size_t i = 0; i < x.size(); ++i)
+    auto &       x        = state.position;
+    auto &       v        = state.velocity;
+    const auto & f        = state.force;
+    const auto & inv_mass = state.inverse_mass;
+    const double half     = 0.5 * time_step;
+    for (std::size_t i = 0; i < state.n_owned; ++i)
       {
         v[i] += (half * inv_mass[i]) * f[i];
         x[i] += time_step * v[i];
       }
     contact_set->move_walls(time_step);
     compute_forces(time_step, time + time_step);
-    for (std::size_t i = 0; i < x.size(); ++i)
+    for (std::size_t i = 0; i < state.n_owned; ++i)
       v[i] += (half * inv_mass[i]) * f[i];
     ++steps;
   }
@@ -98,16 +193,19 @@ namespace ember::bpm
   double
   BondedParticleSystem<dim>::stable_step(const double safety) const
   {
-    const std::size_t   n = state.size();
-    std::vector<double> stiffness(n, 0.0), damping(n, 0.0);
-    bond_set->add_stiffness(stiffness, damping);
+    const MPI_Comm      comm = ranks.communicator();
+    const std::size_t   n    = state.n_owned;
+    std::vector<double> stiffness(state.size(), 0.0), damping(state.size(), 0.0);
+    bond_set->add_stiffness(state, stiffness, damping);
     // Contacts: the Hertz stiffness at the deepest overlap now or at the
     // peak overlap of a head-on impact at twice the fastest speed, which
-    // bounds what the next steps can bring.
-    const double relative_speed = 2 * state.largest_speed();
-    const double modulus        = contact_set->effective_modulus();
-    const unsigned int touching = dim == 2 ? 6 : 12;                 // the most equal spheres that touch one
-    double       shortest       = std::numeric_limits<double>::infinity();
+    // bounds what the next steps can bring, for as many contacts as equal
+    // spheres can touch one.
+    const double       relative_speed = 2 * dealii::Utilities::MPI::max(state.largest_speed(), comm);
+    const double       deepest        = dealii::Utilities::MPI::max(contact_set->largest_overlap(), comm);
+    const double       modulus        = contact_set->effective_modulus();
+    const unsigned int touching       = dim == 2 ? 6 : 12;
+    double             shortest       = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < n; ++i)
       {
         const double m = state.mass[i], radius = state.radius[i];
@@ -115,7 +213,7 @@ namespace ember::bpm
           {
             const double peak = std::pow(15 * (m / 2) * relative_speed * relative_speed /
                                            (16 * modulus * std::sqrt(radius / 2)), 0.4);
-            stiffness[i] += touching * contact_set->stiffness(radius / 2, peak);
+            stiffness[i] += touching * 2 * modulus * std::sqrt(radius / 2 * std::max(peak, deepest));
           }
         if (stiffness[i] == 0)
           continue;
@@ -123,21 +221,30 @@ namespace ember::bpm
         const double zeta  = damping[i] / (m * omega);
         shortest           = std::min(shortest, 2 / omega * (std::sqrt(1 + zeta * zeta) - zeta));
       }
-    return safety * shortest;
+    return safety * dealii::Utilities::MPI::min(shortest, comm);
   }
 
   template <int dim>
   EnergyAccount
   BondedParticleSystem<dim>::energies() const
   {
+    const double local[7] = {state.kinetic_energy(),
+                             bond_set->stored_energy(state),
+                             contact_set->stored_energy(),
+                             bond_set->dissipated_energy(),
+                             contact_set->dissipated_energy(),
+                             bond_set->released_energy(),
+                             contact_set->wall_work()};
+    double       sum[7];
+    dealii::Utilities::MPI::sum(local, ranks.communicator(), sum);
     EnergyAccount e;
-    e.kinetic             = state.kinetic_energy();
-    e.bonds_stored        = bond_set->stored_energy(state);
-    e.contacts_stored     = contact_set->stored_energy();
-    e.bonds_dissipated    = bond_set->dissipated_energy();
-    e.contacts_dissipated = contact_set->dissipated_energy();
-    e.released            = bond_set->released_energy();
-    e.wall_work           = contact_set->wall_work();
+    e.kinetic             = sum[0];
+    e.bonds_stored        = sum[1];
+    e.contacts_stored     = sum[2];
+    e.bonds_dissipated    = sum[3];
+    e.contacts_dissipated = sum[4];
+    e.released            = sum[5];
+    e.wall_work           = sum[6];
     return e;
   }
 
@@ -150,16 +257,6 @@ namespace ember::bpm
     if (largest_energy == 0)
       return 0;
     return std::abs(e.total() - energy_at_start - e.wall_work) / largest_energy;
-  }
-
-  template <int dim>
-  void
-  BondedParticleSystem<dim>::restore_account(const unsigned long n_steps, const double initial_energy,
-                                             const double largest)
-  {
-    steps           = n_steps;
-    energy_at_start = initial_energy;
-    largest_energy  = largest;
   }
 
   template struct Particles<2>;

@@ -3,14 +3,23 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unordered_set>
 
 namespace ember::bpm
 {
+  namespace
+  {
+    unsigned long long
+    key_of(const unsigned int first, const unsigned int second)
+    {
+      return (static_cast<unsigned long long>(first) << 32) | second;
+    }
+  } // namespace
+
   template <int dim>
-  Bonds<dim>::Bonds(std::vector<BondType> types, const std::size_t n_particles)
+  Bonds<dim>::Bonds(std::vector<BondType> types)
     : bond_types(std::move(types))
     , groups(bond_types.size())
-    , bonded_to(n_particles)
   {}
 
   template <int dim>
@@ -20,42 +29,88 @@ namespace ember::bpm
     Group &            group   = groups.at(type);
     const BondLaw &    law     = *bond_types[type].law;
     const unsigned int n_state = law.n_state();
-    group.first.push_back(i);
-    group.second.push_back(j);
+    group.first_id.push_back(std::min(i, j));
+    group.second_id.push_back(std::max(i, j));
     group.rest_length.push_back(rest_length);
     group.history.resize(group.history.size() + n_state);
     law.initialize(rest_length, group.history.data() + group.history.size() - n_state);
-    bonded_to[i].push_back(j);
-    bonded_to[j].push_back(i);
-    ++made;
+  }
+
+  template <int dim>
+  void
+  Bonds<dim>::localize(const Particles<dim> &particles, const std::vector<unsigned int> &local_of_global)
+  {
+    const unsigned int n_owned = particles.n_owned;
+    bonded_to.assign(particles.size(), {});
+    for (unsigned int t = 0; t < groups.size(); ++t)
+      {
+        Group &            g       = groups[t];
+        const unsigned int n_state = bond_types[t].law->n_state();
+        std::size_t        kept    = 0;
+        g.first.resize(g.first_id.size());
+        g.second.resize(g.first_id.size());
+        for (std::size_t b = 0; b < g.first_id.size(); ++b)
+          {
+            const unsigned int i = local_of_global[g.first_id[b]], j = local_of_global[g.second_id[b]];
+            const bool         i_owned = i < n_owned, j_owned = j < n_owned;
+            if (!i_owned && !j_owned)
+              continue;
+            if (i == not_local || j == not_local)
+              throw RunError("bpm: particle " + std::to_string(i_owned ? g.second_id[b] : g.first_id[b]) +
+                             ", bonded to particle " + std::to_string(i_owned ? g.first_id[b] : g.second_id[b]) +
+                             ", lies beyond the ghost layer of the rank that owns the latter");
+            g.first_id[kept]    = g.first_id[b];
+            g.second_id[kept]   = g.second_id[b];
+            g.first[kept]       = i;
+            g.second[kept]      = j;
+            g.rest_length[kept] = g.rest_length[b];
+            std::copy_n(g.history.begin() + b * n_state, n_state, g.history.begin() + kept * n_state);
+            if (i_owned)
+              bonded_to[i].push_back(g.second_id[b]);
+            if (j_owned)
+              bonded_to[j].push_back(g.first_id[b]);
+            ++kept;
+          }
+        g.first_id.resize(kept);
+        g.second_id.resize(kept);
+        g.first.resize(kept);
+        g.second.resize(kept);
+        g.rest_length.resize(kept);
+        g.history.resize(kept * n_state);
+      }
   }
 
   template <int dim>
   unsigned int
   Bonds<dim>::add_forces(Particles<dim> &particles, const double time_step, const double time)
   {
-    auto &             x = particles.position;
-    auto &             v = particles.velocity;
-    auto &             f = particles.force;
-    unsigned int       n_broken = 0;
+    auto &                   x        = particles.position;
+    auto &                   v        = particles.velocity;
+    auto &                   f        = particles.force;
+    const std::size_t        n_owned  = particles.n_owned;
+    unsigned int             n_broken = 0;
     std::vector<std::size_t> breaking;
     for (unsigned int t = 0; t < groups.size(); ++t)
       {
-        Group &             group    = groups[t];
-        const BondLaw &     law      = *bond_types[t].law;
-        const BondBreakage &breakage = bond_types[t].breakage;
-        const unsigned int  n_state  = law.n_state();
+        Group &             group          = groups[t];
+        const BondLaw &     law            = *bond_types[t].law;
+        const BondBreakage &breakage       = bond_types[t].breakage;
+        const unsigned int  n_state        = law.n_state();
         const bool          energy_limited = breakage.criterion == BondBreakage::Criterion::energy;
         breaking.clear();
         for (std::size_t b = 0; b < group.first.size(); ++b)
           {
             const unsigned int i = group.first[b], j = group.second[b];
-            const auto         d = x[j] - x[i];
-            const double       r = d.norm();
+            const auto         d         = x[j] - x[i];
+            const double       r         = d.norm();
             const auto         direction = d / r;
             const double       r0        = group.rest_length[b];
             double *           history   = group.history.data() + b * n_state;
-            const double       force     = law.force({r, r0, direction * (v[j] - v[i]), time_step}, history, dissipated);
+            double             lost      = 0;
+            const double force = law.force({r, r0, direction * (v[j] - v[i]), time_step}, history, lost);
+            // The rank of the first particle books the bond's energy.
+            if (i < n_owned)
+              dissipated += lost;
             if (breakage.criterion != BondBreakage::Criterion::none &&
                 breakage.breaks((r - r0) / r0, force, energy_limited ? law.stored_energy(r, r0, history) : 0))
               {
@@ -82,19 +137,28 @@ namespace ember::bpm
     const unsigned int n_state = law.n_state();
     const unsigned int i = group.first[b], j = group.second[b];
     const auto &       x = particles.position;
-    released += law.stored_energy((x[j] - x[i]).norm(), group.rest_length[b], group.history.data() + b * n_state);
-    broken_bonds.push_back({time, 0.5 * (x[i] + x[j]), type, i, j});
+    if (i < particles.n_owned)
+      {
+        released += law.stored_energy((x[j] - x[i]).norm(), group.rest_length[b], group.history.data() + b * n_state);
+        broken_bonds.push_back({time, 0.5 * (x[i] + x[j]), type, group.first_id[b], group.second_id[b]});
+      }
     const auto forget = [](std::vector<unsigned int> &list, const unsigned int k) {
       list.erase(std::find(list.begin(), list.end(), k));
     };
-    forget(bonded_to[i], j);
-    forget(bonded_to[j], i);
+    if (i < particles.n_owned)
+      forget(bonded_to[i], group.second_id[b]);
+    if (j < particles.n_owned)
+      forget(bonded_to[j], group.first_id[b]);
     // The last bond of the group takes the broken one's place.
     const std::size_t last = group.first.size() - 1;
+    group.first_id[b]      = group.first_id[last];
+    group.second_id[b]     = group.second_id[last];
     group.first[b]         = group.first[last];
     group.second[b]        = group.second[last];
     group.rest_length[b]   = group.rest_length[last];
     std::copy_n(group.history.begin() + last * n_state, n_state, group.history.begin() + b * n_state);
+    group.first_id.pop_back();
+    group.second_id.pop_back();
     group.first.pop_back();
     group.second.pop_back();
     group.rest_length.pop_back();
@@ -112,81 +176,97 @@ namespace ember::bpm
         const BondLaw &    law     = *bond_types[t].law;
         const unsigned int n_state = law.n_state();
         for (std::size_t b = 0; b < group.first.size(); ++b)
-          energy += law.stored_energy((particles.position[group.second[b]] - particles.position[group.first[b]]).norm(),
-                                      group.rest_length[b], group.history.data() + b * n_state);
+          if (group.first[b] < particles.n_owned)
+            energy += law.stored_energy((particles.position[group.second[b]] - particles.position[group.first[b]]).norm(),
+                                        group.rest_length[b], group.history.data() + b * n_state);
       }
     return energy;
   }
 
   template <int dim>
+  double
+  Bonds<dim>::longest(const Particles<dim> &particles) const
+  {
+    double longest_square = 0;
+    for (const Group &group : groups)
+      for (std::size_t b = 0; b < group.first.size(); ++b)
+        longest_square = std::max(longest_square,
+                                  (particles.position[group.second[b]] - particles.position[group.first[b]]).norm_square());
+    return std::sqrt(longest_square);
+  }
+
+  template <int dim>
   void
-  Bonds<dim>::add_stiffness(std::vector<double> &stiffness, std::vector<double> &damping) const
+  Bonds<dim>::add_stiffness(const Particles<dim> &particles, std::vector<double> &stiffness,
+                            std::vector<double> &damping) const
   {
     for (unsigned int t = 0; t < groups.size(); ++t)
       {
         const double k = bond_types[t].law->stiffness(), c = bond_types[t].law->damping();
         for (std::size_t b = 0; b < groups[t].first.size(); ++b)
           for (const unsigned int i : {groups[t].first[b], groups[t].second[b]})
-            {
-              stiffness[i] += k;
-              damping[i] += c;
-            }
+            if (i < particles.n_owned)
+              {
+                stiffness[i] += k;
+                damping[i] += c;
+              }
       }
   }
 
   template <int dim>
   std::size_t
-  Bonds<dim>::n_intact() const
+  Bonds<dim>::n_intact(const Particles<dim> &particles) const
   {
     std::size_t n = 0;
     for (const auto &g : groups)
-      n += g.first.size();
+      for (const unsigned int i : g.first)
+        n += i < particles.n_owned;
     return n;
   }
 
   template <int dim>
   void
-  Bonds<dim>::pack(std::vector<double> &bonds, std::vector<double> &history) const
+  Bonds<dim>::pack(const Particles<dim> &particles, const std::vector<unsigned int> &leaving,
+                   std::vector<double> &packed) const
   {
-    bonds.clear();
-    history.clear();
+    std::vector<bool> moves(particles.size(), false);
+    for (const unsigned int i : leaving)
+      moves[i] = true;
     for (unsigned int t = 0; t < groups.size(); ++t)
       {
-        const Group &g = groups[t];
-        for (std::size_t b = 0; b < g.first.size(); ++b)
-          bonds.insert(bonds.end(), {double(g.first[b]), double(g.second[b]), double(t), g.rest_length[b]});
-        history.insert(history.end(), g.history.begin(), g.history.end());
-      }
-  }
-
-  template <int dim>
-  void
-  Bonds<dim>::unpack(const std::vector<double> &bonds, const std::vector<double> &history, const std::size_t n_particles)
-  {
-    groups.assign(bond_types.size(), Group());
-    bonded_to.assign(n_particles, {});
-    std::size_t read = 0;
-    for (std::size_t b = 0; b + 3 < bonds.size(); b += 4)
-      {
-        const unsigned int t = static_cast<unsigned int>(bonds[b + 2]);
-        require_input(t < bond_types.size(), "the checkpoint's bonds name a bond type this scene does not have");
-        add(static_cast<unsigned int>(bonds[b]), static_cast<unsigned int>(bonds[b + 1]), t, bonds[b + 3]);
+        const Group &      g       = groups[t];
         const unsigned int n_state = bond_types[t].law->n_state();
-        require_input(read + n_state <= history.size(), "the checkpoint's bond histories do not match its bonds");
-        std::copy_n(history.begin() + read, n_state, groups[t].history.end() - n_state);
-        read += n_state;
+        for (std::size_t b = 0; b < g.first.size(); ++b)
+          if (moves[g.first[b]] || moves[g.second[b]])
+            {
+              packed.insert(packed.end(), {double(g.first_id[b]), double(g.second_id[b]), double(t), g.rest_length[b]});
+              packed.insert(packed.end(), g.history.begin() + b * n_state, g.history.begin() + (b + 1) * n_state);
+            }
       }
   }
 
   template <int dim>
   void
-  Bonds<dim>::restore_account(const std::size_t n_made, const double dissipated_so_far, const double released_so_far,
-                              std::vector<BrokenBond<dim>> broken)
+  Bonds<dim>::unpack(const std::vector<double> &packed)
   {
-    made         = n_made;
-    dissipated   = dissipated_so_far;
-    released     = released_so_far;
-    broken_bonds = std::move(broken);
+    std::unordered_set<unsigned long long> held;
+    for (const Group &g : groups)
+      for (std::size_t b = 0; b < g.first_id.size(); ++b)
+        held.insert(key_of(g.first_id[b], g.second_id[b]));
+    for (std::size_t at = 0; at < packed.size();)
+      {
+        const unsigned int first = packed[at], second = packed[at + 1], type = packed[at + 2];
+        const unsigned int n_state = bond_types.at(type).law->n_state();
+        if (held.insert(key_of(first, second)).second)
+          {
+            Group &g = groups[type];
+            g.first_id.push_back(first);
+            g.second_id.push_back(second);
+            g.rest_length.push_back(packed[at + 3]);
+            g.history.insert(g.history.end(), packed.begin() + at + 4, packed.begin() + at + 4 + n_state);
+          }
+        at += 4 + n_state;
+      }
   }
 
   template class Bonds<2>;

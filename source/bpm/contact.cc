@@ -47,14 +47,17 @@ namespace ember::bpm
   template <int dim>
   double
   Contacts<dim>::normal_force(const double delta, const double reduced_radius, const double reduced_mass,
-                              const double v_n, const double time_step)
+                              const double v_n, const double time_step, const bool accounted)
   {
     const double a = std::sqrt(reduced_radius * delta);
     const double c = damping * a * reduced_mass;
-    stored += 0.4 * (4.0 / 3.0) * modulus * a * delta * delta;
-    dissipated += c * v_n * v_n * time_step;
+    if (accounted)
+      {
+        stored += 0.4 * (4.0 / 3.0) * modulus * a * delta * delta;
+        dissipated += c * v_n * v_n * time_step;
+        ++touching;
+      }
     deepest = std::max(deepest, delta);
-    ++touching;
     return (4.0 / 3.0) * modulus * a * delta - c * v_n;
   }
 
@@ -62,14 +65,15 @@ namespace ember::bpm
   void
   Contacts<dim>::add_forces(Particles<dim> &particles, const NeighbourList<dim> &list, const double time_step)
   {
-    auto &      x = particles.position;
-    auto &      v = particles.velocity;
-    auto &      f = particles.force;
-    const auto &r = particles.radius;
-    const auto &m = particles.mass;
-    stored        = 0;
-    touching      = 0;
-    deepest       = 0;
+    auto &      x  = particles.position;
+    auto &      v  = particles.velocity;
+    auto &      f  = particles.force;
+    const auto &r  = particles.radius;
+    const auto &m  = particles.mass;
+    const auto &id = particles.global_id;
+    stored         = 0;
+    touching       = 0;
+    deepest        = 0;
     const auto &first = list.first(), &neighbour = list.neighbours();
     for (std::size_t i = 0; i + 1 < first.size(); ++i)
       for (unsigned int k = first[i]; k < first[i + 1]; ++k)
@@ -82,18 +86,21 @@ namespace ember::bpm
             continue;
           const double distance = std::sqrt(dd);
           const auto   normal   = d / distance;
-          const double force    = normal_force(reach - distance, r[i] * r[j] / reach, m[i] * m[j] / (m[i] + m[j]),
-                                            normal * (v[j] - v[i]), time_step);
+          // A pair across two ranks is evaluated by both; the rank of the lower id books it.
+          const bool   accounted = j < particles.n_owned || id[i] < id[j];
+          const double force     = normal_force(reach - distance, r[i] * r[j] / reach, m[i] * m[j] / (m[i] + m[j]),
+                                            normal * (v[j] - v[i]), time_step, accounted);
           f[j] += force * normal;
           f[i] -= force * normal;
         }
     for (const Wall &wall : walls)
-      for (std::size_t i = 0; i < x.size(); ++i)
+      for (std::size_t i = 0; i < particles.n_owned; ++i)
         {
           const double delta = r[i] - wall.side * (x[i][wall.axis] - wall.position);
           if (delta <= 0)
             continue;
-          const double force = normal_force(delta, r[i], m[i], wall.side * (v[i][wall.axis] - wall.velocity), time_step);
+          const double force =
+            normal_force(delta, r[i], m[i], wall.side * (v[i][wall.axis] - wall.velocity), time_step, true);
           f[i][wall.axis] += wall.side * force;
           // What a moving wall pushes into the particles.
           work_of_walls += wall.side * force * wall.velocity * time_step;
@@ -113,18 +120,6 @@ namespace ember::bpm
   Contacts<dim>::stiffness(const double reduced_radius, const double overlap) const
   {
     return 2 * modulus * std::sqrt(reduced_radius * std::max(overlap, deepest));
-  }
-
-  template <int dim>
-  void
-  Contacts<dim>::restore_account(const double dissipated_so_far, const double wall_work_so_far,
-                                 const std::vector<double> &wall_positions)
-  {
-    dissipated    = dissipated_so_far;
-    work_of_walls = wall_work_so_far;
-    require_input(wall_positions.size() == walls.size(), "the checkpoint has another number of walls than the scene");
-    for (std::size_t w = 0; w < walls.size(); ++w)
-      walls[w].position = wall_positions[w];
   }
 
   template std::vector<Wall>

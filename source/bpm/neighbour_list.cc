@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 namespace ember::bpm
 {
@@ -13,24 +14,15 @@ namespace ember::bpm
   {}
 
   template <int dim>
-  bool
-  NeighbourList<dim>::update(const Particles<dim> &particles, const Bonds<dim> &bonds, const bool bonds_changed)
+  double
+  NeighbourList<dim>::largest_displacement(const Particles<dim> &particles) const
   {
-    if (builds > 0 && !bonds_changed && !outdated(particles))
-      return false;
-    build(particles, bonds);
-    return true;
-  }
-
-  template <int dim>
-  bool
-  NeighbourList<dim>::outdated(const Particles<dim> &particles) const
-  {
-    const double limit = 0.25 * skin * skin;
-    for (std::size_t i = 0; i < particles.size(); ++i)
-      if ((particles.position[i] - position_at_build[i]).norm_square() > limit)
-        return true;
-    return false;
+    if (builds == 0 || position_at_build.size() != particles.n_owned)
+      return std::numeric_limits<double>::infinity();
+    double largest = 0;
+    for (std::size_t i = 0; i < particles.n_owned; ++i)
+      largest = std::max(largest, (particles.position[i] - position_at_build[i]).norm_square());
+    return std::sqrt(largest);
   }
 
   template <int dim>
@@ -40,8 +32,8 @@ namespace ember::bpm
     const auto &      x = particles.position;
     const std::size_t n = particles.size();
     ++builds;
-    position_at_build = x;
-    first_neighbour.assign(n + 1, 0);
+    position_at_build.assign(x.begin(), x.begin() + particles.n_owned);
+    first_neighbour.assign(particles.n_owned + 1, 0);
     neighbour.clear();
     if (n == 0)
       return;
@@ -102,7 +94,8 @@ namespace ember::bpm
         by_bin[filled[bin_of[i]]++] = i;
     }
 
-    for (std::size_t i = 0; i < n; ++i)
+    const std::size_t n_owned = particles.n_owned;
+    for (std::size_t i = 0; i < n_owned; ++i)
       {
         const auto c = bin_coordinates(x[i]);
         std::array<int, dim> offset;
@@ -124,13 +117,14 @@ namespace ember::bpm
                 for (unsigned int k = bin_start[b]; k < bin_start[b + 1]; ++k)
                   {
                     const unsigned int j = by_bin[k];
+                    // Owned pairs once; an owned particle with every ghost.
                     if (j <= i)
                       continue;
                     const double reach = particles.radius[i] + particles.radius[j] + skin;
                     if ((x[j] - x[i]).norm_square() > reach * reach)
                       continue;
                     const auto &partners = bonds.partners(i);
-                    if (std::find(partners.begin(), partners.end(), j) == partners.end())
+                    if (std::find(partners.begin(), partners.end(), particles.global_id[j]) == partners.end())
                       neighbour.push_back(j);
                   }
               }

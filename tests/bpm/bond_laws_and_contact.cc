@@ -19,6 +19,8 @@
 //  - energy conservation without damping over 1e4 steps (the drift is the
 //    least-squares line's rise; the deviation oscillates at O(dt^2)).
 
+#include <deal.II/base/mpi.h>
+
 #include <ember/bpm/aggregate.h>
 #include <ember/bpm/bonded_particle_system.h>
 
@@ -61,11 +63,11 @@ namespace
     p.add(along_x(0), along_x(-speed), radius, density, Phase::grain, 0);
     p.add(along_x(distance), along_x(speed), radius, density, Phase::grain, 0);
     const bool bonded = law != nullptr;
-    auto       bonds  = std::make_unique<Bonds<3>>(one_bond_type(bonded ? std::move(law) : spring_law(k, 0, 0), breakage), 2);
+    auto       bonds  = std::make_unique<Bonds<3>>(one_bond_type(bonded ? std::move(law) : spring_law(k, 0, 0), breakage));
     if (bonded)
       bonds->add(0, 1, 0, 1.0);
     BondedParticleSystem<3> system(std::move(p), std::move(bonds), std::make_unique<Contacts<3>>(contact, std::vector<Wall>{}),
-                                   0.3);
+                                   0.3, MPI_COMM_SELF);
     system.start(0);
     return system;
   }
@@ -290,9 +292,10 @@ namespace
     high[1] = high[2] = width - 1;
     for (const auto &x : lattice_sites<3>("simple cubic", 1.0, Vector(), high))
       p.add(x, Vector(), radius, density, Phase::grain, 0);
-    auto bonds = std::make_unique<Bonds<3>>(one_bond_type(spring_law(k, 0, 0)), p.size());
+    auto bonds = std::make_unique<Bonds<3>>(one_bond_type(spring_law(k, 0, 0)));
     bond_close_pairs(p, 0.9, 1.1, *bonds);
-    return BondedParticleSystem<3>(std::move(p), std::move(bonds), std::make_unique<Contacts<3>>(HertzContact{}, std::vector<Wall>{}), 0.3);
+    return BondedParticleSystem<3>(std::move(p), std::move(bonds),
+                                   std::make_unique<Contacts<3>>(HertzContact{}, std::vector<Wall>{}), 0.3, MPI_COMM_SELF);
   }
 
   void
@@ -313,7 +316,7 @@ namespace
           }
         system.start(0);
         const double omega = 2 * c * std::sin(q / 2), dt = 2 * M_PI / omega / 400;
-        std::printf("  bonds %zu; ", system.bonds().n_made());
+        std::printf("  bonds %zu; ", system.bonds().n_intact(system.particles()));
         double t = 0, before = system.particles().position[0][0];
         std::vector<double> crossings;
         while (crossings.size() < 6)
@@ -368,8 +371,9 @@ namespace
 } // namespace
 
 int
-main()
+main(int argc, char **argv)
 {
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   spring_period();
   stable_step();
   damped_spring();

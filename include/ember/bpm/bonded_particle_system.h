@@ -2,6 +2,7 @@
 
 #include <ember/bpm/bonds.h>
 #include <ember/bpm/contact.h>
+#include <ember/bpm/decomposition.h>
 #include <ember/bpm/neighbour_list.h>
 #include <ember/bpm/particles.h>
 
@@ -9,18 +10,18 @@
 
 namespace ember::bpm
 {
-  /** The energy account of a bonded particle system (J, or J/m in 2d). */
+  /** The energy account of a bonded particle system (J, or J/m in 2d), summed over the ranks. */
   struct EnergyAccount
   {
-    double kinetic           = 0;
-    double bonds_stored      = 0;
-    double contacts_stored   = 0;
-    double bonds_dissipated  = 0;
+    double kinetic             = 0;
+    double bonds_stored        = 0;
+    double contacts_stored     = 0;
+    double bonds_dissipated    = 0;
     double contacts_dissipated = 0;
     /** What broken bonds held when they broke. */
-    double released          = 0;
+    double released = 0;
     /** What moving walls did on the particles. */
-    double wall_work         = 0;
+    double wall_work = 0;
 
     /** Kinetic, stored, dissipated and released: what the initial energy and the walls' work must equal. */
     double
@@ -31,21 +32,34 @@ namespace ember::bpm
   };
 
   /**
-   * Particles, their bonds, contacts and walls, advanced by velocity Verlet:
-   * half a kick, a drift, the forces at the new positions (bonds, then
-   * contacts), half a kick. The stable step is that of the stiffest particle,
-   * 2 / omega with omega^2 = 2 (sum of its springs' stiffnesses) / m (an upper
-   * bound of the system's frequencies by Gershgorin's theorem), shortened for
-   * the damping, times a safety factor.
+   * Particles, their bonds, contacts and walls, shared among MPI ranks in
+   * slabs (Decomposition) and advanced by velocity Verlet: half a kick, a
+   * drift, the ghosts' new positions and velocities, the forces at the new
+   * positions (bonds, then contacts), half a kick. A rank moves its owned
+   * particles only, with the forces of every bond and contact they take
+   * part in (a bond or contact across two ranks is evaluated by both). When
+   * some particle may have moved half a neighbour skin by the end of the
+   * step, or a bond broke in the last step, the particles that crossed a
+   * cut move to their new rank, the ghosts are made again and the neighbour
+   * list is rebuilt. The ranks learn of each other's motion by a reduction
+   * that overlaps the next step, so that a step waits for no collective.
+   *
+   * The stable step is that of the stiffest particle, 2 / omega with
+   * omega^2 = 2 (sum of its springs' stiffnesses) / m (an upper bound of the
+   * system's frequencies by Gershgorin's theorem), shortened for the
+   * damping, times a safety factor.
    */
   template <int dim>
   class BondedParticleSystem
   {
   public:
-    BondedParticleSystem(Particles<dim> particles, std::unique_ptr<Bonds<dim>> bonds,
-                         std::unique_ptr<Contacts<dim>> contacts, double skin);
+    /** @p all is the complete aggregate and @p bonds all its bonds, the same on every rank of @p comm. */
+    BondedParticleSystem(Particles<dim> all, std::unique_ptr<Bonds<dim>> bonds, std::unique_ptr<Contacts<dim>> contacts,
+                         double skin, MPI_Comm comm);
+    ~BondedParticleSystem();
+    BondedParticleSystem(BondedParticleSystem &&) = default;
 
-    /** The forces at the start; the energy account starts here. */
+    /** Share the particles among the ranks and compute the forces at the start; the energy account starts here. */
     void
     start(double time);
 
@@ -57,6 +71,7 @@ namespace ember::bpm
     double
     stable_step(double safety) const;
 
+    /** The energy account, summed over the ranks (collective). */
     EnergyAccount
     energies() const;
     /** The total energy at the start. */
@@ -65,15 +80,17 @@ namespace ember::bpm
     {
       return energy_at_start;
     }
-    /** |total - initial - wall work| over the largest of the initial energy and the kinetic plus stored now. */
+    /** |total - initial - wall work| over the largest of the initial energy and the kinetic plus stored (collective). */
     double
     energy_error() const;
 
+    /** The particles of this rank (owned, then ghosts). */
     const Particles<dim> &
     particles() const
     {
       return state;
     }
+    /** Before start(): the complete aggregate, to change initial positions or velocities. */
     Particles<dim> &
     particles()
     {
@@ -84,18 +101,8 @@ namespace ember::bpm
     {
       return *bond_set;
     }
-    Bonds<dim> &
-    bonds()
-    {
-      return *bond_set;
-    }
     const Contacts<dim> &
     contacts() const
-    {
-      return *contact_set;
-    }
-    Contacts<dim> &
-    contacts()
     {
       return *contact_set;
     }
@@ -104,25 +111,51 @@ namespace ember::bpm
     {
       return list;
     }
+    const Decomposition<dim> &
+    decomposition() const
+    {
+      return ranks;
+    }
+    /** The local index of the particle of global id @p id (not_local if this rank does not hold it). */
+    unsigned int
+    local_index(unsigned int id) const
+    {
+      return local_of_global[id];
+    }
+    /** The particles of all ranks. */
+    std::size_t
+    n_particles() const
+    {
+      return local_of_global.size();
+    }
     unsigned long
     n_steps() const
     {
       return steps;
     }
-    /** Restore the step count and the initial energy of a resumed run (after start()). */
-    void
-    restore_account(unsigned long n_steps, double initial_energy, double largest_energy);
 
   private:
     void
     compute_forces(double time_step, double time);
+    /** Whether the neighbour list must be rebuilt now, from what every rank reported after the last step. */
+    bool
+    rebuild_is_due(bool touching);
+    /** Move particles across cuts, make the ghosts, find the bonds' particles, rebuild the neighbour list. */
+    void
+    rebuild();
 
     Particles<dim>                 state;
     std::unique_ptr<Bonds<dim>>    bond_set;
     std::unique_ptr<Contacts<dim>> contact_set;
     NeighbourList<dim>             list;
+    Decomposition<dim>             ranks;
+    const double                   skin;
+    std::vector<unsigned int>      local_of_global;
+    double                         largest_radius  = 0;
     unsigned long                  steps           = 0;
-    unsigned int                   broken_last     = 0;
+    /** The reduction of the ranks' motion (and breakage) since the last step, in flight during a step. */
+    MPI_Request motion_request = MPI_REQUEST_NULL;
+    double      motion_here[3] = {0, 0, 0}, motion_everywhere[3] = {0, 0, 0};
     double                         energy_at_start = 0;
     mutable double                 largest_energy  = 0;
   };

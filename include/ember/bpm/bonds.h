@@ -7,7 +7,7 @@
 
 namespace ember::bpm
 {
-  /** A bond that broke: when, where (its midpoint), which type, between which particles. */
+  /** A bond that broke: when, where (its midpoint), which type, between which particles (global ids). */
   template <int dim>
   struct BrokenBond
   {
@@ -19,63 +19,78 @@ namespace ember::bpm
 
   /**
    * The bonds between particles, grouped by type so that each group's loop
-   * calls one law. A bond carries its rest length and its law's history. A
-   * bond past its type's breakage limit is removed and recorded, and the two
-   * particles become a pair that can touch (partners() no longer lists it).
+   * calls one law. A bond joins two particles by global id (the lower
+   * first), with its rest length and its law's history. A rank holds every
+   * bond of the particles it owns, so a bond between two ranks' particles is
+   * held, and evaluated alike, by both; the rank that owns the bond's first
+   * particle accounts for it (its energies, its breakage record, the
+   * counts). A bond past its type's breakage limit is removed and recorded,
+   * and its two particles become a pair that can touch.
    */
   template <int dim>
   class Bonds
   {
   public:
-    explicit Bonds(std::vector<BondType> types, std::size_t n_particles);
+    explicit Bonds(std::vector<BondType> types);
 
-    /** Bond particles @p i and @p j with a bond of type @p type at rest length @p rest_length. */
+    /** Bond particles @p i and @p j (global ids) with a bond of type @p type at rest length @p rest_length. */
     void
     add(unsigned int i, unsigned int j, unsigned int type, double rest_length);
+
+    /**
+     * Find every bond's particles among @p particles, whose global id g sits
+     * at @p local_of_global[g]; drop the bonds none of whose particles this
+     * rank owns. After every change of the local particles, before forces.
+     */
+    void
+    localize(const Particles<dim> &particles, const std::vector<unsigned int> &local_of_global);
 
     /**
      * Add every bond's force at the particles' current positions and
      * velocities to their forces; @p time_step is the time since the last
      * evaluation (0 at the start). Bonds past their limit break (they carry
-     * no force from then on); returns how many broke.
+     * no force from then on); returns how many broke here.
      */
     unsigned int
     add_forces(Particles<dim> &particles, double time_step, double time);
 
-    /** The elastic energy the intact bonds store. */
+    /** The elastic energy of the bonds this rank accounts for. */
     double
     stored_energy(const Particles<dim> &particles) const;
 
-    /** Add to @p stiffness[i] and @p damping[i] the sums of the laws' stiffnesses and dashpots at particle i. */
+    /** The length of the longest bond now (0 without bonds). */
+    double
+    longest(const Particles<dim> &particles) const;
+
+    /** Add to @p stiffness[i] and @p damping[i] the sums of the laws' stiffnesses and dashpots at owned particle i. */
     void
-    add_stiffness(std::vector<double> &stiffness, std::vector<double> &damping) const;
+    add_stiffness(const Particles<dim> &particles, std::vector<double> &stiffness, std::vector<double> &damping) const;
 
-    /** The particles bonded to particle @p i. */
+    /** The global ids of the particles bonded to owned particle @p i. */
     const std::vector<unsigned int> &
-    partners(unsigned int i) const
+    partners(const unsigned int i) const
     {
-      return bonded_to[i];
+      static const std::vector<unsigned int> none;
+      // Before localize() no particle has partners to exclude.
+      return i < bonded_to.size() ? bonded_to[i] : none;
     }
 
+    /** Intact bonds this rank accounts for. */
     std::size_t
-    n_intact() const;
-    std::size_t
-    n_made() const
-    {
-      return made;
-    }
+    n_intact(const Particles<dim> &particles) const;
+    /** The bonds that broke here, in the order they broke. */
     const std::vector<BrokenBond<dim>> &
     broken() const
     {
       return broken_bonds;
     }
-    /** The energy the bonds' dashpots, arms and plastic flow dissipated so far. */
+    /** The energy the bonds' dashpots, arms and plastic flow dissipated so far (accounted here). */
     double
     dissipated_energy() const
     {
       return dissipated;
     }
-    /** The elastic energy the broken bonds held when they broke. */
+    /** The elastic energy the broken bonds held when they broke (accounted here). */
     double
     released_energy() const
     {
@@ -87,19 +102,24 @@ namespace ember::bpm
       return bond_types;
     }
 
-    /** Every intact bond as (first, second, type, rest length) and its history, for a checkpoint. */
+    /**
+     * Append to @p packed every bond of the particles whose local indices
+     * @p leaving lists, as (first, second, type, rest length, history...):
+     * what a rank sends with particles that move to another.
+     */
     void
-    pack(std::vector<double> &bonds, std::vector<double> &history) const;
-    /** Replace the bonds by those pack() gave, with the counts and energies so far. */
+    pack(const Particles<dim> &particles, const std::vector<unsigned int> &leaving, std::vector<double> &packed) const;
+    /** Add the bonds pack() wrote that this rank does not hold yet. */
     void
-    unpack(const std::vector<double> &bonds, const std::vector<double> &history, std::size_t n_particles);
-    void
-    restore_account(std::size_t made, double dissipated, double released, std::vector<BrokenBond<dim>> broken);
+    unpack(const std::vector<double> &packed);
 
   private:
     /** The bonds of one type, as arrays. */
     struct Group
     {
+      /** Global ids, first < second. */
+      std::vector<unsigned int> first_id, second_id;
+      /** Local indices, from localize(). */
       std::vector<unsigned int> first, second;
       std::vector<double>       rest_length;
       /** n_state() values a bond. */
@@ -113,7 +133,6 @@ namespace ember::bpm
     std::vector<Group>                     groups;
     std::vector<std::vector<unsigned int>> bonded_to;
     std::vector<BrokenBond<dim>>           broken_bonds;
-    std::size_t                            made       = 0;
     double                                 dissipated = 0;
     double                                 released   = 0;
   };

@@ -67,7 +67,7 @@ namespace ember::bpm
     void
     move_walls(double time_step);
 
-    /** The elastic energy of the current overlaps (pairs and walls), at the positions of the last add_forces(). */
+    /** The elastic energy of the overlaps this rank books (pairs and walls), at the last add_forces(). */
     double
     stored_energy() const
     {
@@ -83,7 +83,7 @@ namespace ember::bpm
     {
       return work_of_walls;
     }
-    /** The number of touching pairs and particle-wall contacts at the last add_forces(). */
+    /** The number of touching pairs and particle-wall contacts this rank booked at the last add_forces(). */
     std::size_t
     n_contacts() const
     {
@@ -108,13 +108,14 @@ namespace ember::bpm
     {
       return walls;
     }
-    void
-    restore_account(double dissipated_so_far, double wall_work_so_far, const std::vector<double> &wall_positions);
 
   private:
-    /** The force on the second body along the normal at overlap @p delta and separating speed @p v_n. */
+    /**
+     * The force on the second body along the normal at overlap @p delta and
+     * separating speed @p v_n; its energies are booked if @p accounted.
+     */
     double
-    normal_force(double delta, double reduced_radius, double reduced_mass, double v_n, double time_step);
+    normal_force(double delta, double reduced_radius, double reduced_mass, double v_n, double time_step, bool accounted);
 
     const double      modulus;
     const double      damping;

@@ -12,9 +12,11 @@ namespace ember::bpm
   /**
    * The pairs of unbonded particles that may touch before the list is built
    * again: every pair closer than the sum of the radii plus a skin, found by
-   * binning the particles in cells as large as the largest cutoff. The list
-   * is rebuilt when some particle has moved half a skin since the last build
-   * (then no pair can have come into contact unseen), or when a bond broke.
+   * binning the particles in cells as large as the largest cutoff. Its
+   * owner (BondedParticleSystem) builds it again before some particle has
+   * moved half a skin since the last build (until then no pair can have
+   * come into contact unseen), and after a bond broke. A rank lists the pairs of its
+   * owned particles with the owned ones after them and with every ghost.
    */
   template <int dim>
   class NeighbourList
@@ -22,11 +24,21 @@ namespace ember::bpm
   public:
     explicit NeighbourList(double skin);
 
-    /** Rebuild the list if it may be out of date (or if @p bonds_changed); returns whether it did. */
-    bool
-    update(const Particles<dim> &particles, const Bonds<dim> &bonds, bool bonds_changed);
+    /** List the pairs of @p particles that are not bonded in @p bonds. */
+    void
+    build(const Particles<dim> &particles, const Bonds<dim> &bonds);
 
-    /** The neighbours j > i of particle i are neighbours()[first()[i]] to neighbours()[first()[i + 1] - 1]. */
+    /** How far the farthest owned particle has moved since the last build (infinity before the first). */
+    double
+    largest_displacement(const Particles<dim> &particles) const;
+
+    double
+    skin_depth() const
+    {
+      return skin;
+    }
+
+    /** The neighbours of owned particle i are neighbours()[first()[i]] to neighbours()[first()[i + 1] - 1]. */
     const std::vector<unsigned int> &
     first() const
     {
@@ -52,12 +64,6 @@ namespace ember::bpm
     }
 
   private:
-    void
-    build(const Particles<dim> &particles, const Bonds<dim> &bonds);
-
-    bool
-    outdated(const Particles<dim> &particles) const;
-
     const double skin;
     std::vector<unsigned int>            first_neighbour;
     std::vector<unsigned int>            neighbour;

@@ -6,6 +6,9 @@
 
 namespace ember::bpm
 {
+  /** The local index of a particle a rank does not hold. */
+  constexpr unsigned int not_local = ~0u;
+
   /** Which material a particle belongs to: a grain of the explosive crystal, or the binder between grains. */
   enum class Phase : unsigned char
   {
@@ -16,12 +19,19 @@ namespace ember::bpm
   /**
    * The particles of a bonded particle model, stored as arrays (one entry a
    * particle) because every loop of a step runs over one or two of them:
-   * discs of unit thickness in 2d, spheres in 3d.
+   * discs of unit thickness in 2d, spheres in 3d. On a rank, the first
+   * n_owned particles are its own (it moves them); the rest are ghosts,
+   * copies of other ranks' particles near its own that its bonds and
+   * contacts reach. A particle keeps its global id wherever it goes.
    */
   template <int dim>
   struct Particles
   {
     using Vector = dealii::Tensor<1, dim>;
+
+    /** The particles this rank moves: indices [0, n_owned). */
+    std::size_t n_owned = 0;
+    std::vector<unsigned int> global_id;
 
     std::vector<Vector> position;
     std::vector<Vector> velocity;
@@ -40,15 +50,23 @@ namespace ember::bpm
       return position.size();
     }
 
-    /** A particle of @p radius and @p density (a disc's mass is per unit thickness). */
+    /** An owned particle of @p radius and @p density (a disc's mass is per unit thickness), numbered next. */
     void
     add(const Vector &x, const Vector &v, double radius, double density, Phase phase, unsigned int grain);
 
-    /** The sum of m v^2 / 2. */
+    /** Append particle @p i of @p from (a ghost, or one that arrives) with its global id. */
+    void
+    append_copy(const Particles &from, std::size_t i);
+
+    /** Keep only the particles @p keep says, in their order (ghosts are dropped before a rebuild). */
+    void
+    keep_only(const std::vector<bool> &keep);
+
+    /** The sum of m v^2 / 2 over the owned particles. */
     double
     kinetic_energy() const;
 
-    /** The largest |v|. */
+    /** The largest |v| of an owned particle. */
     double
     largest_speed() const;
   };

@@ -10,6 +10,7 @@
 #include <ember/physics/bpm/bonded_particles.h>
 #include <ember/physics/registry.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -141,9 +142,6 @@ namespace ember
     : context(context)
   {
     const Scene &scene = context.scene;
-    require_input(dealii::Utilities::MPI::n_mpi_processes(context.domain.communicator()) == 1,
-                  "Physics/Enabled: bpm runs on one MPI rank in this version (the particles are not yet "
-                  "distributed); run it without mpirun");
     for (const char *checkpoints : {"Output/Checkpoint interval", "Output/Checkpoint wall interval"})
       if (scene.is_set(checkpoints))
         scene.fail(checkpoints, "bpm does not write checkpoints yet");
@@ -193,7 +191,7 @@ namespace ember
 
   template <int dim>
   void
-  BondedParticles<dim>::create_particles()
+  BondedParticles<dim>::create_aggregate()
   {
     const Scene &     scene    = context.scene;
     const std::string section  = "BPM/Aggregate/";
@@ -240,41 +238,31 @@ namespace ember
     auto walls = bpm::parse_walls<dim>(scene.get("BPM/Walls"), scene.where("BPM/Walls"));
     if (!walls.empty() && law.youngs_modulus == 0)
       scene.fail("BPM/Walls", "walls touch by the Hertz law: they need Contact/Model = hertz");
+    // Every rank makes the whole aggregate and its bonds; start() shares them out.
+    const double longest  = scene.get_nonnegative_double("BPM/Bonds/Maximum distance");
+    const double shortest = scene.get_positive_double("BPM/Bonds/Minimum distance");
+    if (longest > 0 && shortest > longest)
+      scene.fail("BPM/Bonds/Minimum distance", "exceeds Maximum distance");
     std::vector<bpm::BondType> types;
     for (const char *section_name : bond_type_sections)
       types.push_back(bpm::bond_type_from_scene(scene, std::string("BPM/Bonds/") + section_name, section_name));
-    auto bonds = std::make_unique<bpm::Bonds<dim>>(std::move(types), particles.size());
-    system     = std::make_unique<bpm::BondedParticleSystem<dim>>(
+    auto bonds = std::make_unique<bpm::Bonds<dim>>(std::move(types));
+    if (longest > 0)
+      bpm::bond_close_pairs(particles, shortest, longest, *bonds);
+    system = std::make_unique<bpm::BondedParticleSystem<dim>>(
       std::move(particles), std::move(bonds), std::make_unique<bpm::Contacts<dim>>(law, std::move(walls)),
-      scene.get_positive_double(contact + "Neighbour skin"));
-  }
-
-  template <int dim>
-  void
-  BondedParticles<dim>::create_bonds()
-  {
-    const Scene &scene   = context.scene;
-    const double longest = scene.get_nonnegative_double("BPM/Bonds/Maximum distance");
-    if (longest == 0)
-      return;
-    const double shortest = scene.get_positive_double("BPM/Bonds/Minimum distance");
-    if (shortest > longest)
-      scene.fail("BPM/Bonds/Minimum distance", "exceeds Maximum distance");
-    bpm::bond_close_pairs(system->particles(), shortest, longest, system->bonds());
+      scene.get_positive_double(contact + "Neighbour skin"), context.domain.communicator());
   }
 
   template <int dim>
   void
   BondedParticles<dim>::setup()
   {
-    create_particles();
-    create_bonds();
+    create_aggregate();
     for (const auto &index : context.scene.get_list("BPM/Monitor particles"))
-      if (std::stoul(index) >= system->particles().size())
+      if (std::stoul(index) >= system->n_particles())
         context.scene.fail("BPM/Monitor particles", "particle " + index + " does not exist: there are " +
-                                                      std::to_string(system->particles().size()));
-    context.log << "BPM: " << system->particles().size() << " particles, " << system->bonds().n_made() << " bonds"
-                << std::endl;
+                                                      std::to_string(system->n_particles()));
   }
 
   template <int dim>
@@ -282,6 +270,13 @@ namespace ember
   BondedParticles<dim>::initialize(const double start_time)
   {
     system->start(start_time);
+    const MPI_Comm comm = context.domain.communicator();
+    context.log << "BPM: " << system->n_particles() << " particles, "
+                << dealii::Utilities::MPI::sum(system->bonds().n_intact(system->particles()), comm) << " bonds";
+    if (system->decomposition().n_ranks() > 1)
+      context.log << ", in " << system->decomposition().n_ranks() << " slabs across "
+                  << char('x' + system->decomposition().cut_axis());
+    context.log << std::endl;
   }
 
   template <int dim>
@@ -320,15 +315,20 @@ namespace ember
       throw RunError("bpm: the energy is no longer finite at t = " + std::to_string(time + time_step) +
                      " s; the step " + std::to_string(last_step) + " s exceeds what the bonds and contacts allow");
     largest_energy_error = std::max(largest_energy_error, error);
-    if (first_break_time < 0 && !system->bonds().broken().empty())
-      first_break_time = system->bonds().broken().front().time;
+    if (first_break_time < 0)
+      {
+        const auto & broken = system->bonds().broken();
+        const double first  = dealii::Utilities::MPI::min(broken.empty() ? 1e300 : broken.front().time,
+                                                         context.domain.communicator());
+        first_break_time    = first < 1e300 ? first : -1;
+      }
   }
 
   template <int dim>
   dealii::types::global_dof_index
   BondedParticles<dim>::n_unknowns() const
   {
-    return dim * system->particles().size();
+    return dim * system->n_particles();
   }
 
   template <int dim>
@@ -336,16 +336,20 @@ namespace ember
   BondedParticles<dim>::add_own_particles(ParticleOutput<dim> &output) const
   {
     const auto &                    p = system->particles();
-    std::vector<dealii::Point<dim>> positions(p.size());
-    std::vector<double>             radius(p.radius), speed(p.size()), bonds(p.size()), phase(p.size());
-    for (std::size_t i = 0; i < p.size(); ++i)
+    const std::size_t               n = p.n_owned;
+    std::vector<dealii::Point<dim>> positions(n);
+    std::vector<double>             id(n), radius(n), speed(n), bonds(n), phase(n);
+    for (std::size_t i = 0; i < n; ++i)
       {
         positions[i] = dealii::Point<dim>(p.position[i]);
+        id[i]        = p.global_id[i];
+        radius[i]    = p.radius[i];
         speed[i]     = p.velocity[i].norm();
         bonds[i]     = system->bonds().partners(i).size();
         phase[i]     = static_cast<double>(p.phase[i]);
       }
     output.set_positions(positions);
+    output.add_field("id", id);
     output.add_field("radius", radius);
     output.add_field("speed", speed);
     output.add_field("bonds", bonds);
@@ -356,7 +360,9 @@ namespace ember
   std::vector<MonitoredValue>
   BondedParticles<dim>::monitored_values(const Probes<dim> *) const
   {
-    const bpm::EnergyAccount e = system->energies();
+    const MPI_Comm              comm = context.domain.communicator();
+    const bpm::EnergyAccount    e    = system->energies();
+    const auto &                p    = system->particles();
     std::vector<MonitoredValue> values{
       {"kinetic_energy", e.kinetic, "J"},
       {"bond_energy", e.bonds_stored, "J"},
@@ -365,18 +371,28 @@ namespace ember
       {"released_energy", e.released, "J"},
       {"wall_work", e.wall_work, "J"},
       {"energy_error", system->energy_error(), "1"},
-      {"broken_bonds", double(system->bonds().broken().size()), "1"},
-      {"contacts", double(system->contacts().n_contacts()), "1"},
-      {"largest_overlap", system->contacts().largest_overlap(), "m"},
+      {"broken_bonds", double(dealii::Utilities::MPI::sum(system->bonds().broken().size(), comm)), "1"},
+      {"contacts", double(dealii::Utilities::MPI::sum(system->contacts().n_contacts(), comm)), "1"},
+      {"largest_overlap", dealii::Utilities::MPI::max(system->contacts().largest_overlap(), comm), "m"},
       {"bpm_sub_steps", double(system->n_steps()), "1", MonitoredValue::Kind::counter}};
     const char *axis = "xyz";
     for (const auto &index : context.scene.get_list("BPM/Monitor particles"))
       {
-        const unsigned long i = std::stoul(index);
+        // The owner knows the particle; the sum over the ranks is its value.
+        const unsigned int     i     = system->local_index(std::stoul(index));
+        const bool             owned = i < p.n_owned;
+        dealii::Tensor<1, dim> x, v;
+        if (owned)
+          {
+            x = p.position[i];
+            v = p.velocity[i];
+          }
+        x = dealii::Utilities::MPI::sum(x, comm);
+        v = dealii::Utilities::MPI::sum(v, comm);
         for (unsigned int d = 0; d < dim; ++d)
-          values.emplace_back("particle_" + index + "_" + axis[d], system->particles().position[i][d], "m");
+          values.emplace_back("particle_" + index + "_" + axis[d], x[d], "m");
         for (unsigned int d = 0; d < dim; ++d)
-          values.emplace_back("particle_" + index + "_v" + axis[d], system->particles().velocity[i][d], "m/s");
+          values.emplace_back("particle_" + index + "_v" + axis[d], v[d], "m/s");
       }
     return values;
   }
@@ -385,13 +401,30 @@ namespace ember
   void
   BondedParticles<dim>::write_broken_bonds() const
   {
-    std::ofstream out(context.output_directory + "/broken_bonds.csv");
-    out << "time,type,first,second,x,y" << (dim == 3 ? ",z" : "") << '\n' << std::setprecision(10);
+    // Every rank's records, on rank 0, in the order they broke (then by particles).
+    std::vector<double> mine;
     for (const auto &b : system->bonds().broken())
       {
-        out << b.time << ',' << bond_type_sections[b.type] << ',' << b.first << ',' << b.second;
+        mine.insert(mine.end(), {b.time, double(b.type), double(b.first), double(b.second)});
         for (unsigned int d = 0; d < dim; ++d)
-          out << ',' << b.place[d];
+          mine.push_back(b.place[d]);
+      }
+    const auto all = dealii::Utilities::MPI::gather(context.domain.communicator(), mine);
+    if (dealii::Utilities::MPI::this_mpi_process(context.domain.communicator()) != 0)
+      return;
+    const unsigned int               width = 4 + dim;
+    std::vector<std::vector<double>> records;
+    for (const auto &from : all)
+      for (std::size_t at = 0; at + width <= from.size(); at += width)
+        records.emplace_back(from.begin() + at, from.begin() + at + width);
+    std::sort(records.begin(), records.end());
+    std::ofstream out(context.output_directory + "/broken_bonds.csv");
+    out << "time,type,first,second,x,y" << (dim == 3 ? ",z" : "") << '\n' << std::setprecision(10);
+    for (const auto &r : records)
+      {
+        out << r[0] << ',' << bond_type_sections[static_cast<unsigned int>(r[1])] << ',' << r[2] << ',' << r[3];
+        for (unsigned int d = 0; d < dim; ++d)
+          out << ',' << r[4 + d];
         out << '\n';
       }
   }
@@ -400,21 +433,25 @@ namespace ember
   void
   BondedParticles<dim>::write_results(JsonValue &results) const
   {
-    const bpm::EnergyAccount e = system->energies();
-    const auto &             bonds = system->bonds();
-    results["particles"]           = system->particles().size();
-    results["bonds"]               = bonds.n_made();
-    results["intact_bonds"]        = bonds.n_intact();
-    results["broken_bonds"]        = bonds.broken().size();
-    results["broken_bond_fraction"] = bonds.n_made() > 0 ? double(bonds.broken().size()) / bonds.n_made() : 0.0;
+    const MPI_Comm           comm   = context.domain.communicator();
+    const bpm::EnergyAccount e      = system->energies();
+    const auto &             bonds  = system->bonds();
+    const std::size_t        intact = dealii::Utilities::MPI::sum(bonds.n_intact(system->particles()), comm);
+    const std::size_t        broken = dealii::Utilities::MPI::sum(bonds.broken().size(), comm);
+    results["particles"]            = system->n_particles();
+    results["bonds"]                = intact + broken;
+    results["intact_bonds"]         = intact;
+    results["broken_bonds"]         = broken;
+    results["broken_bond_fraction"] = intact + broken > 0 ? double(broken) / (intact + broken) : 0.0;
     if (first_break_time >= 0)
       results["first_break_time"] = first_break_time;
+    // The velocity-Verlet steps (the clock's steps are steps of the run).
     results["time_steps"]        = system->n_steps();
     results["sub_step"]          = last_step;
     results["shortest_sub_step"] = shortest_step;
     results["neighbour_builds"]  = system->neighbour_list().n_builds();
-    results["contacts"]          = system->contacts().n_contacts();
-    results["largest_overlap"]   = system->contacts().largest_overlap();
+    results["contacts"]          = dealii::Utilities::MPI::sum(system->contacts().n_contacts(), comm);
+    results["largest_overlap"]   = dealii::Utilities::MPI::max(system->contacts().largest_overlap(), comm);
     results["kinetic_energy"]    = e.kinetic;
     results["bond_energy"]       = e.bonds_stored;
     results["contact_energy"]    = e.contacts_stored;
@@ -422,8 +459,7 @@ namespace ember
     results["released_energy"]   = e.released;
     results["wall_work"]         = e.wall_work;
     results["energy_error"]      = largest_energy_error;
-    if (dealii::Utilities::MPI::this_mpi_process(context.domain.communicator()) == 0)
-      write_broken_bonds();
+    write_broken_bonds();
   }
 
   template class BondedParticles<2>;

@@ -18,8 +18,8 @@ namespace ember
    * near neighbours by bond laws of three types (within a grain, within the
    * binder, across an interface), touching by Hertz contact where unbonded,
    * held by planar walls, advanced by velocity Verlet at a stable step from
-   * the stiffest bond or contact. It has no continuum fields and needs no
-   * basis. Each step reports the energy account (kinetic, stored in bonds
+   * the stiffest bond or contact, shared among the MPI ranks in slabs. It
+   * has no continuum fields and needs no basis. Each step reports the energy account (kinetic, stored in bonds
    * and contacts, dissipated, released by breakage, work of moving walls);
    * broken_bonds.csv records every broken bond.
    */
@@ -67,12 +67,9 @@ namespace ember
     write_results(JsonValue &results) const override;
 
   private:
-    /** The particles of the scene's aggregate. */
+    /** The scene's aggregate: its particles, their bonds of three types, contacts and walls. */
     void
-    create_particles();
-    /** The bonds of the scene's three bond types between close particles. */
-    void
-    create_bonds();
+    create_aggregate();
     void
     write_broken_bonds() const;
 
