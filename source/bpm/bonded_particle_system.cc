@@ -92,7 +92,7 @@ namespace ember::bpm
 
   template <int dim>
   void
-  BondedParticleSystem<dim>::rebuild()
+  BondedParticleSystem<dim>::rebuild(const double longest_bond)
   {
     // The ghosts go; owned particles that crossed a cut go to their rank.
     std::vector<bool> owned(state.size(), false);
@@ -101,9 +101,8 @@ namespace ember::bpm
     ranks.migrate(state, *bond_set);
     // Ghosts as far as a contact or a bond can reach until the next rebuild
     // (each end moves less than half a skin until then).
-    const MPI_Comm comm  = ranks.communicator();
-    const double   reach = dealii::Utilities::MPI::max(bond_set->longest(state), comm);
-    ranks.make_ghosts(state, std::max(2 * largest_radius, reach) + skin);
+    ranks.make_ghosts(state, std::max(2 * largest_radius, longest_bond) + skin);
+    std::fill(local_of_global.begin(), local_of_global.end(), not_local);
     for (std::size_t i = 0; i < state.size(); ++i)
       local_of_global[state.global_id[i]] = i;
     bond_set->localize(state, local_of_global);
@@ -122,7 +121,7 @@ namespace ember::bpm
   BondedParticleSystem<dim>::rebuild_is_due(const bool touching)
   {
     if (motion_request == MPI_REQUEST_NULL)
-      return true;
+      return list.n_builds() == 0;
     MPI_Wait(&motion_request, MPI_STATUS_IGNORE);
     // A bond broke in the last step: its particles may touch. And a
     // particle may move farther in this step than in the last, but not
@@ -139,10 +138,8 @@ namespace ember::bpm
     ranks.update_ghosts(state);
     const bool touching = contact_set->effective_modulus() > 0;
     if (rebuild_is_due(touching))
-      {
-        std::fill(local_of_global.begin(), local_of_global.end(), not_local);
-        rebuild();
-      }
+      // The bonds know where their particles are until the rebuild.
+      rebuild(dealii::Utilities::MPI::max(bond_set->longest(state), ranks.communicator()));
     for (auto &f : state.force)
       f = 0;
     const unsigned int broke = bond_set->add_forces(state, time_step, time);
@@ -161,8 +158,14 @@ namespace ember::bpm
   void
   BondedParticleSystem<dim>::start(const double time)
   {
+    // Every rank holds the whole aggregate and every bond until it keeps its share.
     ranks.cut(state);
+    for (std::size_t i = 0; i < state.size(); ++i)
+      local_of_global[state.global_id[i]] = i;
+    bond_set->localize(state, local_of_global);
+    const double longest_bond = bond_set->longest(state);
     ranks.keep_owned(state);
+    rebuild(longest_bond);
     compute_forces(0, time);
     energy_at_start = energies().total();
     largest_energy  = energy_at_start;

@@ -140,9 +140,13 @@ namespace ember::bpm
     /** Whether the neighbour list must be rebuilt now, from what every rank reported after the last step. */
     bool
     rebuild_is_due(bool touching);
-    /** Move particles across cuts, make the ghosts, find the bonds' particles, rebuild the neighbour list. */
+    /**
+     * Move particles across cuts, make the ghosts (as far as @p longest_bond,
+     * the longest bond of all ranks, or a contact reaches), find the bonds'
+     * particles, rebuild the neighbour list.
+     */
     void
-    rebuild();
+    rebuild(double longest_bond);
 
     Particles<dim>                 state;
     std::unique_ptr<Bonds<dim>>    bond_set;
