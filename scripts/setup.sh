@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Install the Debian packages Ember needs, if any is missing. Safe to run again:
+# Install the Debian packages Ember needs, if any is missing (--studies: also the peer codes
+# the verification studies compare with). Safe to run again:
 # with everything present it installs nothing and changes nothing.
 set -euo pipefail
 
@@ -11,6 +12,11 @@ packages=(
   openmpi-bin      # mpirun for the two-rank tests
   python3 python3-matplotlib  # verification tables and plots
 )
+
+# The peer codes of the side-by-side studies in verification/ (not needed to build or test).
+if [ "${1:-}" = "--studies" ]; then
+  packages+=(lammps)   # verification/bpm_throughput
+fi
 
 missing=()
 for p in "${packages[@]}"; do
