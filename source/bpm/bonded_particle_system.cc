@@ -110,25 +110,16 @@ namespace ember::bpm
   }
 
   template <int dim>
-  BondedParticleSystem<dim>::~BondedParticleSystem()
-  {
-    if (motion_request != MPI_REQUEST_NULL)
-      MPI_Wait(&motion_request, MPI_STATUS_IGNORE);
-  }
-
-  template <int dim>
   bool
-  BondedParticleSystem<dim>::rebuild_is_due(const bool touching)
+  BondedParticleSystem<dim>::rebuild_is_due()
   {
-    if (motion_request == MPI_REQUEST_NULL)
+    if (motion->request == MPI_REQUEST_NULL)
       return list.n_builds() == 0;
-    MPI_Wait(&motion_request, MPI_STATUS_IGNORE);
-    // A bond broke in the last step: its particles may touch. And a
-    // particle may move farther in this step than in the last, but not
+    MPI_Wait(&motion->request, MPI_STATUS_IGNORE);
+    // A particle may move farther in this step than in the last, but not
     // twice as far at a stable step: then the list is rebuilt before any
     // particle can have moved half a skin.
-    const bool broke = motion_everywhere[0] > 0;
-    return (touching && broke) || motion_everywhere[1] + 2 * motion_everywhere[2] >= 0.5 * skin;
+    return motion->everywhere[0] + 2 * motion->everywhere[1] >= 0.5 * skin;
   }
 
   template <int dim>
@@ -137,21 +128,23 @@ namespace ember::bpm
   {
     ranks.update_ghosts(state);
     const bool touching = contact_set->effective_modulus() > 0;
-    if (rebuild_is_due(touching))
+    if (rebuild_is_due())
       // The bonds know where their particles are until the rebuild.
       rebuild(dealii::Utilities::MPI::max(bond_set->longest(state), ranks.communicator()));
     for (auto &f : state.force)
       f = 0;
-    const unsigned int broke = bond_set->add_forces(state, time_step, time);
+    bond_set->add_forces(state, time_step, time);
+    // A broken bond's particles may touch from the next step on.
+    for (const auto &[owned, other] : bond_set->broken_last())
+      list.add_pair(owned, other);
     if (touching)
       contact_set->add_forces(state, list, time_step);
     // What the next step's rebuild decision needs from every rank, reduced
-    // while that step drifts: whether a bond broke, how far a particle has
-    // moved since the last build, how far one moved in this step.
-    motion_here[0] = broke > 0 ? 1 : 0;
-    motion_here[1] = list.largest_displacement(state);
-    motion_here[2] = time_step * state.largest_speed();
-    MPI_Iallreduce(motion_here, motion_everywhere, 3, MPI_DOUBLE, MPI_MAX, ranks.communicator(), &motion_request);
+    // while that step drifts: how far a particle has moved since the last
+    // build, how far one moved in this step.
+    motion->here[0] = list.largest_displacement(state);
+    motion->here[1] = time_step * state.largest_speed();
+    MPI_Iallreduce(motion->here, motion->everywhere, 2, MPI_DOUBLE, MPI_MAX, ranks.communicator(), &motion->request);
   }
 
   template <int dim>

@@ -90,6 +90,7 @@ namespace ember::bpm
     const std::size_t        n_owned  = particles.n_owned;
     unsigned int             n_broken = 0;
     std::vector<std::size_t> breaking;
+    just_broken.clear();
     for (unsigned int t = 0; t < groups.size(); ++t)
       {
         Group &             group          = groups[t];
@@ -142,6 +143,7 @@ namespace ember::bpm
         released += law.stored_energy((x[j] - x[i]).norm(), group.rest_length[b], group.history.data() + b * n_state);
         broken_bonds.push_back({time, 0.5 * (x[i] + x[j]), type, group.first_id[b], group.second_id[b]});
       }
+    just_broken.emplace_back(i < particles.n_owned ? i : j, i < particles.n_owned ? j : i);
     const auto forget = [](std::vector<unsigned int> &list, const unsigned int k) {
       list.erase(std::find(list.begin(), list.end(), k));
     };

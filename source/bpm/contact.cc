@@ -42,6 +42,7 @@ namespace ember::bpm
     : modulus(law.effective_modulus())
     , damping(law.damping)
     , walls(std::move(walls))
+    , pushed(this->walls.size(), 0.0)
   {}
 
   template <int dim>
@@ -75,15 +76,12 @@ namespace ember::bpm
     touching       = 0;
     deepest        = 0;
     const auto &first = list.first(), &neighbour = list.neighbours();
-    for (std::size_t i = 0; i + 1 < first.size(); ++i)
-      for (unsigned int k = first[i]; k < first[i + 1]; ++k)
-        {
-          const unsigned int j     = neighbour[k];
+    const auto  touch = [&](const unsigned int i, const unsigned int j) {
           const auto         d     = x[j] - x[i];
           const double       reach = r[i] + r[j];
           const double       dd    = d.norm_square();
           if (dd >= reach * reach)
-            continue;
+            return;
           const double distance = std::sqrt(dd);
           const auto   normal   = d / distance;
           // A pair across two ranks is evaluated by both; the rank of the lower id books it.
@@ -92,9 +90,17 @@ namespace ember::bpm
                                             normal * (v[j] - v[i]), time_step, accounted);
           f[j] += force * normal;
           f[i] -= force * normal;
-        }
-    for (const Wall &wall : walls)
-      for (std::size_t i = 0; i < particles.n_owned; ++i)
+    };
+    for (std::size_t i = 0; i + 1 < first.size(); ++i)
+      for (unsigned int k = first[i]; k < first[i + 1]; ++k)
+        touch(i, neighbour[k]);
+    for (const auto &[i, j] : list.added_pairs())
+      touch(i, j);
+    for (std::size_t w = 0; w < walls.size(); ++w)
+      {
+        const Wall &wall = walls[w];
+        pushed[w]        = 0;
+        for (std::size_t i = 0; i < particles.n_owned; ++i)
         {
           const double delta = r[i] - wall.side * (x[i][wall.axis] - wall.position);
           if (delta <= 0)
@@ -102,9 +108,11 @@ namespace ember::bpm
           const double force =
             normal_force(delta, r[i], m[i], wall.side * (v[i][wall.axis] - wall.velocity), time_step, true);
           f[i][wall.axis] += wall.side * force;
+          pushed[w] += force;
           // What a moving wall pushes into the particles.
           work_of_walls += wall.side * force * wall.velocity * time_step;
         }
+      }
   }
 
   template <int dim>

@@ -35,6 +35,7 @@ namespace ember::bpm
     position_at_build.assign(x.begin(), x.begin() + particles.n_owned);
     first_neighbour.assign(particles.n_owned + 1, 0);
     neighbour.clear();
+    added.clear();
     if (n == 0)
       return;
 

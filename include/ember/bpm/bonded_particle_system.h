@@ -39,9 +39,9 @@ namespace ember::bpm
    * particles only, with the forces of every bond and contact they take
    * part in (a bond or contact across two ranks is evaluated by both). When
    * some particle may have moved half a neighbour skin by the end of the
-   * step, or a bond broke in the last step, the particles that crossed a
-   * cut move to their new rank, the ghosts are made again and the neighbour
-   * list is rebuilt. The ranks learn of each other's motion by a reduction
+   * step, the particles that crossed a cut move to their new rank, the
+   * ghosts are made again and the neighbour list is rebuilt; a pair whose
+   * bond broke joins the list at once. The ranks learn of each other's motion by a reduction
    * that overlaps the next step, so that a step waits for no collective.
    *
    * The stable step is that of the stiffest particle, 2 / omega with
@@ -56,8 +56,6 @@ namespace ember::bpm
     /** @p all is the complete aggregate and @p bonds all its bonds, the same on every rank of @p comm. */
     BondedParticleSystem(Particles<dim> all, std::unique_ptr<Bonds<dim>> bonds, std::unique_ptr<Contacts<dim>> contacts,
                          double skin, MPI_Comm comm);
-    ~BondedParticleSystem();
-    BondedParticleSystem(BondedParticleSystem &&) = default;
 
     /** Share the particles among the ranks and compute the forces at the start; the energy account starts here. */
     void
@@ -139,7 +137,7 @@ namespace ember::bpm
     compute_forces(double time_step, double time);
     /** Whether the neighbour list must be rebuilt now, from what every rank reported after the last step. */
     bool
-    rebuild_is_due(bool touching);
+    rebuild_is_due();
     /**
      * Move particles across cuts, make the ghosts (as far as @p longest_bond,
      * the longest bond of all ranks, or a contact reaches), find the bonds'
@@ -157,9 +155,23 @@ namespace ember::bpm
     std::vector<unsigned int>      local_of_global;
     double                         largest_radius  = 0;
     unsigned long                  steps           = 0;
-    /** The reduction of the ranks' motion (and breakage) since the last step, in flight during a step. */
-    MPI_Request motion_request = MPI_REQUEST_NULL;
-    double      motion_here[3] = {0, 0, 0}, motion_everywhere[3] = {0, 0, 0};
+    /**
+     * The reduction of the ranks' motion since the last step, in flight
+     * during a step; on the heap, so that its buffers stay where MPI writes
+     * when the system moves.
+     */
+    struct MotionReduction
+    {
+      MPI_Request request       = MPI_REQUEST_NULL;
+      double      here[2]       = {0, 0};
+      double      everywhere[2] = {0, 0};
+      ~MotionReduction()
+      {
+        if (request != MPI_REQUEST_NULL)
+          MPI_Wait(&request, MPI_STATUS_IGNORE);
+      }
+    };
+    std::unique_ptr<MotionReduction> motion = std::make_unique<MotionReduction>();
     double                         energy_at_start = 0;
     mutable double                 largest_energy  = 0;
   };

@@ -3,6 +3,7 @@
 #include <ember/bpm/bond_law.h>
 #include <ember/bpm/particles.h>
 
+#include <utility>
 #include <vector>
 
 namespace ember::bpm
@@ -53,6 +54,13 @@ namespace ember::bpm
      */
     unsigned int
     add_forces(Particles<dim> &particles, double time_step, double time);
+
+    /** The pairs (local indices, the owned one first) whose bond broke at the last add_forces(). */
+    const std::vector<std::pair<unsigned int, unsigned int>> &
+    broken_last() const
+    {
+      return just_broken;
+    }
 
     /** The elastic energy of the bonds this rank accounts for. */
     double
@@ -133,6 +141,7 @@ namespace ember::bpm
     std::vector<Group>                     groups;
     std::vector<std::vector<unsigned int>> bonded_to;
     std::vector<BrokenBond<dim>>           broken_bonds;
+    std::vector<std::pair<unsigned int, unsigned int>> just_broken;
     double                                 dissipated = 0;
     double                                 released   = 0;
   };

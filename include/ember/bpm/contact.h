@@ -108,6 +108,12 @@ namespace ember::bpm
     {
       return walls;
     }
+    /** The normal force the owned particles push each wall with, at the last add_forces(). */
+    const std::vector<double> &
+    wall_forces() const
+    {
+      return pushed;
+    }
 
   private:
     /**
@@ -120,6 +126,7 @@ namespace ember::bpm
     const double      modulus;
     const double      damping;
     std::vector<Wall> walls;
+    std::vector<double> pushed;
     double            stored        = 0;
     double            dissipated    = 0;
     double            work_of_walls = 0;

@@ -2,6 +2,7 @@
 
 #include <ember/bpm/particles.h>
 
+#include <utility>
 #include <vector>
 
 namespace ember::bpm
@@ -27,6 +28,22 @@ namespace ember::bpm
     /** List the pairs of @p particles that are not bonded in @p bonds. */
     void
     build(const Particles<dim> &particles, const Bonds<dim> &bonds);
+
+    /**
+     * List the pair (@p owned, @p other) too until the next build: a pair whose
+     * bond just broke, which the build excluded.
+     */
+    void
+    add_pair(unsigned int owned, unsigned int other)
+    {
+      added.emplace_back(owned, other);
+    }
+    /** The pairs add_pair() listed since the last build. */
+    const std::vector<std::pair<unsigned int, unsigned int>> &
+    added_pairs() const
+    {
+      return added;
+    }
 
     /** How far the farthest owned particle has moved since the last build (infinity before the first). */
     double
@@ -67,6 +84,7 @@ namespace ember::bpm
     const double skin;
     std::vector<unsigned int>            first_neighbour;
     std::vector<unsigned int>            neighbour;
+    std::vector<std::pair<unsigned int, unsigned int>> added;
     std::vector<dealii::Tensor<1, dim>>  position_at_build;
     unsigned long                        builds = 0;
     /** Particles sorted by bin, and where each bin's run starts: reused between builds. */

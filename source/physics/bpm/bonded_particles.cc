@@ -6,6 +6,7 @@
 #include <ember/base/scene.h>
 #include <ember/bpm/aggregate.h>
 #include <ember/bpm/bonded_particle_system.h>
+#include <ember/bpm/grain_packing.h>
 #include <ember/geometry/domain.h>
 #include <ember/physics/bpm/bonded_particles.h>
 #include <ember/physics/registry.h>
@@ -27,8 +28,21 @@ namespace ember
     {
       using namespace dealii::Patterns;
       prm.enter_subsection("Aggregate");
-      prm.declare_entry("Type", "lattice block", Selection("lattice block|points"),
-                        "How the particles are made: a block filled with a lattice, or the listed Points.");
+      prm.declare_entry("Type", "lattice block", Selection("lattice block|grains|points"),
+                        "How the particles are made: a block filled with a lattice (one grain), the same block "
+                        "shared among grains and binder, or the listed Points.");
+      prm.declare_entry("Grain diameters", "8, 3", dealii::Patterns::List(ember::Patterns::Positive(), 1),
+                        "Type = grains: each mode's grain diameter (m), comma-separated (a bimodal blend: two).");
+      prm.declare_entry("Grain fractions", "0.75, 0.25", dealii::Patterns::List(ember::Patterns::Positive(), 1),
+                        "Type = grains: each mode's share of the grains' volume, in the order of Grain diameters; "
+                        "they must sum to 1.");
+      prm.declare_entry("Solids fraction", "0.92", dealii::Patterns::Double(0, 1),
+                        "Type = grains: the grains' share of the volume; binder fills the rest, along the faces "
+                        "between grains (PBX 9501: about 0.92 to 0.95).");
+      prm.declare_entry("Seed", "1", dealii::Patterns::Integer(0),
+                        "Type = grains: the random seed of the grains' centres; one seed, one aggregate.");
+      prm.declare_entry("Binder density", "1.2", ember::Patterns::Positive(),
+                        "Type = grains: the binder particles' density (kg/m^3); the grains' is Density.");
       prm.declare_entry("Lattice", "simple cubic",
                         Selection(bpm::lattice_names(2, "|") + "|" + bpm::lattice_names(3, "|")),
                         "The lattice of a block: square or hexagonal in 2d, simple cubic or face-centred cubic "
@@ -94,9 +108,14 @@ namespace ember
     vector_of(const Scene &scene, const std::string &path)
     {
       const auto values = scene.get_list(path);
-      if (values.size() != dim)
+      // A 3d vector in the plane (0, 0, 0: the default) serves a 2d scene.
+      const bool in_plane = dim == 2 && values.size() == 3 && std::stod(values[2]) == 0;
+      if (values.size() != dim && !in_plane)
         scene.fail(path, "needs " + std::to_string(dim) + " coordinates in a " + std::to_string(dim) + "d scene");
-      return scene.get_vector<dim>(path);
+      dealii::Tensor<1, dim> v;
+      for (unsigned int d = 0; d < dim; ++d)
+        v[d] = std::stod(values[d]);
+      return v;
     }
   } // namespace
 
@@ -199,7 +218,8 @@ namespace ember
     const double      density  = scene.get_positive_double(section + "Density");
     const auto        velocity = vector_of<dim>(scene, section + "Initial velocity");
     std::vector<dealii::Tensor<1, dim>> centres, velocities;
-    if (scene.get(section + "Type") == "lattice block")
+    const bool block = scene.get(section + "Type") != "points";
+    if (block)
       {
         const std::string lattice = scene.get(section + "Lattice");
         if ((dim == 2) != (lattice == "square" || lattice == "hexagonal"))
@@ -211,6 +231,7 @@ namespace ember
             scene.fail(section + "Block maximum", "lies below Block minimum");
         centres = bpm::lattice_sites<dim>(lattice, scene.get_positive_double(section + "Spacing"), low, high);
       }
+
     else
       {
         for (const auto &p : scene.get_points<dim>(section + "Points"))
@@ -226,6 +247,8 @@ namespace ember
     bpm::Particles<dim> particles;
     for (std::size_t i = 0; i < centres.size(); ++i)
       particles.add(centres[i], velocities.empty() ? velocity : velocities[i], radius, density, bpm::Phase::grain, 0);
+    if (scene.get(section + "Type") == "grains")
+      make_grains(particles);
 
     const std::string contact = "BPM/Contact/";
     bpm::HertzContact law;
@@ -252,6 +275,40 @@ namespace ember
     system = std::make_unique<bpm::BondedParticleSystem<dim>>(
       std::move(particles), std::move(bonds), std::make_unique<bpm::Contacts<dim>>(law, std::move(walls)),
       scene.get_positive_double(contact + "Neighbour skin"), context.domain.communicator());
+  }
+
+  template <int dim>
+  void
+  BondedParticles<dim>::make_grains(bpm::Particles<dim> &particles)
+  {
+    const Scene &     scene   = context.scene;
+    const std::string section = "BPM/Aggregate/";
+    bpm::GrainRecipe  recipe;
+    for (const auto &d : scene.get_list(section + "Grain diameters"))
+      recipe.diameters.push_back(std::stod(d));
+    for (const auto &f : scene.get_list(section + "Grain fractions"))
+      recipe.fractions.push_back(std::stod(f));
+    if (recipe.fractions.size() != recipe.diameters.size())
+      scene.fail(section + "Grain fractions", "gives " + std::to_string(recipe.fractions.size()) + " shares for " +
+                                                std::to_string(recipe.diameters.size()) + " grain diameters");
+    double sum = 0;
+    for (const double f : recipe.fractions)
+      sum += f;
+    if (std::abs(sum - 1) > 1e-9)
+      scene.fail(section + "Grain fractions", "sum to " + std::to_string(sum) + ", not 1");
+    recipe.solids_fraction = scene.get_double(section + "Solids fraction");
+    recipe.seed            = scene.get_integer(section + "Seed");
+    recipe.binder_density  = scene.get_positive_double(section + "Binder density");
+    const std::string lattice = scene.get(section + "Lattice");
+    grains = std::make_unique<bpm::GrainStatistics>(
+      bpm::assign_grains(particles, vector_of<dim>(scene, section + "Block minimum"),
+                         vector_of<dim>(scene, section + "Block maximum"), recipe,
+                         bpm::lattice_cell_volume(lattice, scene.get_positive_double(section + "Spacing"))));
+    context.log << "BPM: " << grains->grains.size() << " grain modes:";
+    for (unsigned int m = 0; m < grains->grains.size(); ++m)
+      context.log << (m > 0 ? "," : "") << " " << grains->grains[m] << " grains of " << recipe.diameters[m]
+                  << " (mean equivalent diameter " << grains->mean_diameter[m] << ")";
+    context.log << "; binder " << grains->binder_fraction << " of the particles" << std::endl;
   }
 
   template <int dim>
@@ -376,6 +433,13 @@ namespace ember
       {"largest_overlap", dealii::Utilities::MPI::max(system->contacts().largest_overlap(), comm), "m"},
       {"bpm_sub_steps", double(system->n_steps()), "1", MonitoredValue::Kind::counter}};
     const char *axis = "xyz";
+    const auto &walls = system->contacts().wall_list();
+    for (std::size_t w = 0; w < walls.size(); ++w)
+      {
+        values.emplace_back("wall_" + std::to_string(w) + "_force",
+                            dealii::Utilities::MPI::sum(system->contacts().wall_forces()[w], comm), "N");
+        values.emplace_back("wall_" + std::to_string(w) + "_position", walls[w].position, "m");
+      }
     for (const auto &index : context.scene.get_list("BPM/Monitor particles"))
       {
         // The owner knows the particle; the sum over the ranks is its value.
@@ -459,6 +523,19 @@ namespace ember
     results["released_energy"]   = e.released;
     results["wall_work"]         = e.wall_work;
     results["energy_error"]      = largest_energy_error;
+    if (grains)
+      {
+        unsigned int n = 0;
+        for (const unsigned int g : grains->grains)
+          n += g;
+        results["grains"]                     = n;
+        results["grains_per_mode"]            = std::vector<double>(grains->grains.begin(), grains->grains.end());
+        results["mean_grain_diameters"]       = grains->mean_diameter;
+        results["fewest_particles_per_grain"] = grains->fewest_particles;
+        results["mean_particles_per_grain"]   = grains->mean_particles;
+        results["most_particles_per_grain"]   = grains->most_particles;
+        results["binder_fraction"]            = grains->binder_fraction;
+      }
     write_broken_bonds();
   }
 

@@ -10,7 +10,10 @@ namespace ember
   {
     template <int dim>
     class BondedParticleSystem;
-  }
+    template <int dim>
+    struct Particles;
+    struct GrainStatistics;
+  } // namespace bpm
 
   /**
    * The mesoscale bonded particle model (physics "bpm"): discs (2d) or
@@ -70,11 +73,16 @@ namespace ember
     /** The scene's aggregate: its particles, their bonds of three types, contacts and walls. */
     void
     create_aggregate();
+    /** Share the block's particles among grains and binder (Aggregate/Type = grains). */
+    void
+    make_grains(bpm::Particles<dim> &particles);
     void
     write_broken_bonds() const;
 
     const SimulationContext<dim>                    context;
     std::unique_ptr<bpm::BondedParticleSystem<dim>> system;
+    /** What the grain packing made (Aggregate/Type = grains). */
+    std::unique_ptr<bpm::GrainStatistics> grains;
     /** The sub-step the scene fixes (0: the stable step at each macro step). */
     double fixed_step = 0;
     double safety     = 0;
