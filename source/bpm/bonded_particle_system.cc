@@ -145,6 +145,10 @@ namespace ember::bpm
     motion->here[0] = list.largest_displacement(state);
     motion->here[1] = time_step * state.largest_speed();
     MPI_Iallreduce(motion->here, motion->everywhere, 2, MPI_DOUBLE, MPI_MAX, ranks.communicator(), &motion->request);
+    motion->wall_forces.resize(contact_set->wall_forces().size());
+    if (contact_set->has_servo())
+      MPI_Iallreduce(contact_set->wall_forces().data(), motion->wall_forces.data(), motion->wall_forces.size(),
+                     MPI_DOUBLE, MPI_SUM, ranks.communicator(), &motion->walls_request);
   }
 
   template <int dim>
@@ -178,7 +182,10 @@ namespace ember::bpm
         v[i] += (half * inv_mass[i]) * f[i];
         x[i] += time_step * v[i];
       }
-    contact_set->move_walls(time_step);
+    // A servo wall follows the forces of all ranks' particles at the last step.
+    if (motion->walls_request != MPI_REQUEST_NULL)
+      MPI_Wait(&motion->walls_request, MPI_STATUS_IGNORE);
+    contact_set->move_walls(time, time_step, motion->wall_forces);
     compute_forces(time_step, time + time_step);
     for (std::size_t i = 0; i < state.n_owned; ++i)
       v[i] += (half * inv_mass[i]) * f[i];

@@ -2,6 +2,7 @@
 #include <ember/bpm/contact.h>
 #include <ember/bpm/neighbour_list.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -17,21 +18,46 @@ namespace ember::bpm
     while (std::getline(entries, entry, ';'))
       {
         std::stringstream words(entry);
-        std::string       axis, relation, moving;
+        std::string       axis, relation;
         Wall              wall;
         if (!(words >> axis))
           continue;
-        const std::string usage = path + ": the wall '" + entry +
-                                  "' is not of the form '<x|y" + (dim == 3 ? "|z" : "") +
-                                  "> <'>'|'<'> <position> [moving <speed>]'";
+        const std::string usage =
+          path + ": the wall '" + entry + "' is not of the form '<x|y" + (dim == 3 ? "|z" : "") +
+          "> <'>'|'<'> <position> [moving <speed> [over <time>]] [holding <force> gain <speed per force>]'";
         require_input(axis.size() == 1 && axis[0] >= 'x' && axis[0] < 'x' + dim, usage);
         wall.axis = axis[0] - 'x';
         require_input(bool(words >> relation >> wall.position) && (relation == ">" || relation == "<"), usage);
         wall.side = relation == ">" ? 1 : -1;
-        if (words >> moving)
-          require_input(moving == "moving" && bool(words >> wall.velocity), usage);
-        std::string rest;
-        require_input(!(words >> rest), usage);
+        std::string keyword;
+        bool        moving = false, gain = false;
+        while (words >> keyword)
+          {
+            double value = 0;
+            require_input(bool(words >> value), usage);
+            if (keyword == "moving")
+              {
+                moving     = true;
+                wall.speed = value;
+              }
+            else if (keyword == "over" && moving && value > 0)
+              wall.ramp = value;
+            else if (keyword == "holding")
+              {
+                wall.servo = true;
+                wall.held  = value;
+              }
+            else if (keyword == "gain" && wall.servo && value > 0)
+              {
+                gain      = true;
+                wall.gain = value;
+              }
+            else
+              throw InputError(usage);
+          }
+        require_input(!(moving && wall.servo), path + ": the wall '" + entry + "' either moves or holds a force");
+        require_input(!wall.servo || gain, path + ": the wall '" + entry + "' holds a force: give its gain");
+        wall.velocity = wall.ramp > 0 ? 0 : wall.speed;
         walls.push_back(wall);
       }
     return walls;
@@ -43,6 +69,7 @@ namespace ember::bpm
     , damping(law.damping)
     , walls(std::move(walls))
     , pushed(this->walls.size(), 0.0)
+    , impulse(this->walls.size(), 0.0)
   {}
 
   template <int dim>
@@ -109,6 +136,7 @@ namespace ember::bpm
             normal_force(delta, r[i], m[i], wall.side * (v[i][wall.axis] - wall.velocity), time_step, true);
           f[i][wall.axis] += wall.side * force;
           pushed[w] += force;
+          impulse[w] += force * time_step;
           // What a moving wall pushes into the particles.
           work_of_walls += wall.side * force * wall.velocity * time_step;
         }
@@ -117,10 +145,24 @@ namespace ember::bpm
 
   template <int dim>
   void
-  Contacts<dim>::move_walls(const double time_step)
+  Contacts<dim>::move_walls(const double time, const double time_step, const std::vector<double> &pushed_everywhere)
   {
-    for (Wall &wall : walls)
-      wall.position += wall.velocity * time_step;
+    for (std::size_t w = 0; w < walls.size(); ++w)
+      {
+        Wall &wall = walls[w];
+        if (wall.servo)
+          wall.velocity = wall.side * wall.gain * (wall.held - pushed_everywhere[w]);
+        else if (wall.ramp > 0)
+          wall.velocity = wall.speed * std::min(1.0, (time + 0.5 * time_step) / wall.ramp);
+        wall.position += wall.velocity * time_step;
+      }
+  }
+
+  template <int dim>
+  bool
+  Contacts<dim>::has_servo() const
+  {
+    return std::any_of(walls.begin(), walls.end(), [](const Wall &w) { return w.servo; });
   }
 
   template <int dim>

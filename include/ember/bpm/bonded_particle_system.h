@@ -7,6 +7,7 @@
 #include <ember/bpm/particles.h>
 
 #include <memory>
+#include <vector>
 
 namespace ember::bpm
 {
@@ -104,6 +105,11 @@ namespace ember::bpm
     {
       return *contact_set;
     }
+    Contacts<dim> &
+    contacts()
+    {
+      return *contact_set;
+    }
     const NeighbourList<dim> &
     neighbour_list() const
     {
@@ -165,10 +171,15 @@ namespace ember::bpm
       MPI_Request request       = MPI_REQUEST_NULL;
       double      here[2]       = {0, 0};
       double      everywhere[2] = {0, 0};
+      /** The walls' forces summed over the ranks, for servo walls. */
+      MPI_Request         walls_request = MPI_REQUEST_NULL;
+      std::vector<double> wall_forces;
       ~MotionReduction()
       {
         if (request != MPI_REQUEST_NULL)
           MPI_Wait(&request, MPI_STATUS_IGNORE);
+        if (walls_request != MPI_REQUEST_NULL)
+          MPI_Wait(&walls_request, MPI_STATUS_IGNORE);
       }
     };
     std::unique_ptr<MotionReduction> motion = std::make_unique<MotionReduction>();

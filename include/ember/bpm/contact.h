@@ -2,6 +2,7 @@
 
 #include <ember/bpm/particles.h>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -33,16 +34,31 @@ namespace ember::bpm
     }
   };
 
-  /** A plane the particles stay on one side of: x[axis] >= position (side +1) or <= (side -1), moving at a speed. */
+  /**
+   * A plane the particles stay on one side of: x[axis] >= position (side +1)
+   * or <= (side -1). It moves at a set speed (reached linearly over a ramp
+   * time, so a loading path starts without an impact), or it is a servo
+   * that holds a force: it moves inwards at gain (held - pushed) when the
+   * particles push it less than the force it holds.
+   */
   struct Wall
   {
     unsigned int axis;
     double       position;
     int          side;
-    double       velocity = 0;
+    /** The speed now (along the axis). */
+    double velocity = 0;
+    /** The set speed, and the time over which it is reached. */
+    double speed = 0, ramp = 0;
+    /** A servo: the force it holds, and its gain (speed per unit of force). */
+    bool   servo = false;
+    double held = 0, gain = 0;
   };
 
-  /** The walls of a scene entry such as "z > -8; x < 40 moving -0.1"; @p path names the entry in messages. */
+  /**
+   * The walls of a scene entry such as "z > -8; x < 40 moving -0.1 over 2;
+   * y < 60 holding 50 gain 0.001"; @p path names the entry in messages.
+   */
   template <int dim>
   std::vector<Wall>
   parse_walls(const std::string &text, const std::string &path);
@@ -63,9 +79,17 @@ namespace ember::bpm
     void
     add_forces(Particles<dim> &particles, const NeighbourList<dim> &list, double time_step);
 
-    /** Move the walls over @p time_step. */
+    /**
+     * Move the walls over the step from @p time of @p time_step; a servo
+     * follows @p pushed, the forces all ranks' particles pushed each wall with
+     * at the last evaluation.
+     */
     void
-    move_walls(double time_step);
+    move_walls(double time, double time_step, const std::vector<double> &pushed_everywhere);
+
+    /** Whether some wall is a servo (it needs the walls' forces of all ranks at every step). */
+    bool
+    has_servo() const;
 
     /** The elastic energy of the overlaps this rank books (pairs and walls), at the last add_forces(). */
     double
@@ -114,6 +138,17 @@ namespace ember::bpm
     {
       return pushed;
     }
+    /** The impulse (force times time) the owned particles gave each wall since reset_impulses(). */
+    const std::vector<double> &
+    wall_impulses() const
+    {
+      return impulse;
+    }
+    void
+    reset_impulses()
+    {
+      std::fill(impulse.begin(), impulse.end(), 0.0);
+    }
 
   private:
     /**
@@ -126,7 +161,7 @@ namespace ember::bpm
     const double      modulus;
     const double      damping;
     std::vector<Wall> walls;
-    std::vector<double> pushed;
+    std::vector<double> pushed, impulse;
     double            stored        = 0;
     double            dissipated    = 0;
     double            work_of_walls = 0;

@@ -131,8 +131,11 @@ namespace ember
                       "The fraction of the stable step taken when Time step is 0.");
     prm.declare_entry("Walls", "", dealii::Patterns::Anything(),
                       "Planes the particles stay on one side of, separated by ';', each '<axis> <'>'|'<'> "
-                      "<position> [moving <speed>]': 'z > -8' keeps the particles above z = -8. A wall touches "
-                      "with the Hertz law of Contact.");
+                      "<position> [moving <speed> [over <ramp time>]] [holding <force> gain <speed per force>]': "
+                      "'z > -8' keeps the particles above z = -8; 'y < 60 moving -0.3 over 2' moves down, "
+                      "reaching 0.3 in 2 s; 'x > 0 holding 50 gain 0.001' is a servo that moves inwards at "
+                      "0.001 (50 - the force the particles push it with). A wall touches with the Hertz law of "
+                      "Contact.");
     prm.declare_entry("Monitor particles", "", dealii::Patterns::List(dealii::Patterns::Integer(0)),
                       "Particles (by index, in the order they were made) whose position and velocity the time "
                       "series records.");
@@ -365,8 +368,14 @@ namespace ember
     const unsigned long sub_steps = std::max(1.0, n);
     last_step                     = time_step / sub_steps;
     shortest_step                 = shortest_step == 0 ? last_step : std::min(shortest_step, last_step);
+    system->contacts().reset_impulses();
     for (unsigned long s = 0; s < sub_steps; ++s)
       system->step(time + s * last_step, last_step);
+    // The walls' forces averaged over the step: what a loading path measures.
+    mean_wall_forces = system->contacts().wall_impulses();
+    dealii::Utilities::MPI::sum(mean_wall_forces, context.domain.communicator(), mean_wall_forces);
+    for (double &f : mean_wall_forces)
+      f /= time_step;
     const double error = system->energy_error();
     if (!std::isfinite(error))
       throw RunError("bpm: the energy is no longer finite at t = " + std::to_string(time + time_step) +
@@ -438,6 +447,8 @@ namespace ember
       {
         values.emplace_back("wall_" + std::to_string(w) + "_force",
                             dealii::Utilities::MPI::sum(system->contacts().wall_forces()[w], comm), "N");
+        values.emplace_back("wall_" + std::to_string(w) + "_mean_force",
+                            w < mean_wall_forces.size() ? mean_wall_forces[w] : 0.0, "N");
         values.emplace_back("wall_" + std::to_string(w) + "_position", walls[w].position, "m");
       }
     for (const auto &index : context.scene.get_list("BPM/Monitor particles"))

@@ -3,6 +3,7 @@
 #include <ember/physics/physics.h>
 
 #include <memory>
+#include <vector>
 
 namespace ember
 {
@@ -89,6 +90,8 @@ namespace ember
     /** The sub-step the latest macro step took, and the shortest so far. */
     double last_step = 0, shortest_step = 0;
     double largest_energy_error = 0;
+    /** Each wall's force averaged over the last step of the clock (summed over the ranks). */
+    std::vector<double> mean_wall_forces;
     double first_break_time     = -1;
   };
 } // namespace ember
