@@ -212,29 +212,28 @@ namespace ember
   }
 
   template <int dim>
-  void
-  BondedParticles<dim>::create_aggregate()
+  bpm::Particles<dim>
+  BondedParticles<dim>::make_particles() const
   {
-    const Scene &     scene    = context.scene;
-    const std::string section  = "BPM/Aggregate/";
-    const double      radius   = 0.5 * scene.get_positive_double(section + "Particle diameter");
-    const double      density  = scene.get_positive_double(section + "Density");
-    const auto        velocity = vector_of<dim>(scene, section + "Initial velocity");
+    const Scene &                       scene    = context.scene;
+    const std::string                   section  = "BPM/Aggregate/";
+    const double                        radius   = 0.5 * scene.get_positive_double(section + "Particle diameter");
+    const double                        density  = scene.get_positive_double(section + "Density");
+    const auto                          velocity = vector_of<dim>(scene, section + "Initial velocity");
     std::vector<dealii::Tensor<1, dim>> centres, velocities;
-    const bool block = scene.get(section + "Type") != "points";
-    if (block)
+    if (scene.get(section + "Type") != "points")
       {
         const std::string lattice = scene.get(section + "Lattice");
         if ((dim == 2) != (lattice == "square" || lattice == "hexagonal"))
           scene.fail(section + "Lattice", "'" + lattice + "' is not a lattice in " + std::to_string(dim) +
                                             "d; the lattices are " + bpm::lattice_names(dim, ", "));
-        const auto low = vector_of<dim>(scene, section + "Block minimum"), high = vector_of<dim>(scene, section + "Block maximum");
+        const auto low  = vector_of<dim>(scene, section + "Block minimum");
+        const auto high = vector_of<dim>(scene, section + "Block maximum");
         for (unsigned int d = 0; d < dim; ++d)
           if (high[d] < low[d])
             scene.fail(section + "Block maximum", "lies below Block minimum");
         centres = bpm::lattice_sites<dim>(lattice, scene.get_positive_double(section + "Spacing"), low, high);
       }
-
     else
       {
         for (const auto &p : scene.get_points<dim>(section + "Points"))
@@ -250,7 +249,16 @@ namespace ember
     bpm::Particles<dim> particles;
     for (std::size_t i = 0; i < centres.size(); ++i)
       particles.add(centres[i], velocities.empty() ? velocity : velocities[i], radius, density, bpm::Phase::grain, 0);
-    if (scene.get(section + "Type") == "grains")
+    return particles;
+  }
+
+  template <int dim>
+  void
+  BondedParticles<dim>::create_aggregate()
+  {
+    const Scene &scene     = context.scene;
+    auto         particles = make_particles();
+    if (scene.get("BPM/Aggregate/Type") == "grains")
       make_grains(particles);
 
     const std::string contact = "BPM/Contact/";

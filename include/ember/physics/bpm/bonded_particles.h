@@ -71,6 +71,9 @@ namespace ember
     write_results(JsonValue &results) const override;
 
   private:
+    /** The particles of the scene's block or points, all of one grain. */
+    bpm::Particles<dim>
+    make_particles() const;
     /** The scene's aggregate: its particles, their bonds of three types, contacts and walls. */
     void
     create_aggregate();
