@@ -104,19 +104,19 @@ namespace ember::bpm
     deepest        = 0;
     const auto &first = list.first(), &neighbour = list.neighbours();
     const auto  touch = [&](const unsigned int i, const unsigned int j) {
-          const auto         d     = x[j] - x[i];
-          const double       reach = r[i] + r[j];
-          const double       dd    = d.norm_square();
-          if (dd >= reach * reach)
-            return;
-          const double distance = std::sqrt(dd);
-          const auto   normal   = d / distance;
-          // A pair across two ranks is evaluated by both; the rank of the lower id books it.
-          const bool   accounted = j < particles.n_owned || id[i] < id[j];
-          const double force     = normal_force(reach - distance, r[i] * r[j] / reach, m[i] * m[j] / (m[i] + m[j]),
-                                            normal * (v[j] - v[i]), time_step, accounted);
-          f[j] += force * normal;
-          f[i] -= force * normal;
+      const auto   d     = x[j] - x[i];
+      const double reach = r[i] + r[j];
+      const double dd    = d.norm_square();
+      if (dd >= reach * reach)
+        return;
+      const double distance = std::sqrt(dd);
+      const auto   normal   = d / distance;
+      // A pair across two ranks is evaluated by both; the rank of the lower id books it.
+      const bool   accounted = j < particles.n_owned || id[i] < id[j];
+      const double force     = normal_force(reach - distance, r[i] * r[j] / reach, m[i] * m[j] / (m[i] + m[j]),
+                                        normal * (v[j] - v[i]), time_step, accounted);
+      f[j] += force * normal;
+      f[i] -= force * normal;
     };
     for (std::size_t i = 0; i + 1 < first.size(); ++i)
       for (unsigned int k = first[i]; k < first[i + 1]; ++k)
@@ -128,18 +128,18 @@ namespace ember::bpm
         const Wall &wall = walls[w];
         pushed[w]        = 0;
         for (std::size_t i = 0; i < particles.n_owned; ++i)
-        {
-          const double delta = r[i] - wall.side * (x[i][wall.axis] - wall.position);
-          if (delta <= 0)
-            continue;
-          const double force =
-            normal_force(delta, r[i], m[i], wall.side * (v[i][wall.axis] - wall.velocity), time_step, true);
-          f[i][wall.axis] += wall.side * force;
-          pushed[w] += force;
-          impulse[w] += force * time_step;
-          // What a moving wall pushes into the particles.
-          work_of_walls += wall.side * force * wall.velocity * time_step;
-        }
+          {
+            const double delta = r[i] - wall.side * (x[i][wall.axis] - wall.position);
+            if (delta <= 0)
+              continue;
+            const double force =
+              normal_force(delta, r[i], m[i], wall.side * (v[i][wall.axis] - wall.velocity), time_step, true);
+            f[i][wall.axis] += wall.side * force;
+            pushed[w] += force;
+            impulse[w] += force * time_step;
+            // What a moving wall pushes into the particles.
+            work_of_walls += wall.side * force * wall.velocity * time_step;
+          }
       }
   }
 
