@@ -12,13 +12,12 @@ namespace ember::bpm
   Particles<dim>::add(const Vector &x, const Vector &v, const double r, const double density, const Phase p,
                       const unsigned int g)
   {
-    const double volume = dim == 2 ? M_PI * r * r : 4.0 / 3.0 * M_PI * r * r * r;
     global_id.push_back(position.size());
     ++n_owned;
     position.push_back(x);
     velocity.push_back(v);
     force.emplace_back();
-    mass.push_back(density * volume);
+    mass.push_back(density * particle_volume<dim>(r));
     inverse_mass.push_back(1 / mass.back());
     radius.push_back(r);
     phase.push_back(p);
@@ -253,10 +252,9 @@ namespace ember::bpm
 
   template <int dim>
   double
-  BondedParticleSystem<dim>::energy_error() const
+  BondedParticleSystem<dim>::energy_error(const EnergyAccount &e) const
   {
-    const EnergyAccount e = energies();
-    largest_energy        = std::max(largest_energy, e.kinetic + e.bonds_stored + e.contacts_stored);
+    largest_energy = std::max(largest_energy, e.kinetic + e.bonds_stored + e.contacts_stored);
     if (largest_energy == 0)
       return 0;
     return std::abs(e.total() - energy_at_start - e.wall_work) / largest_energy;

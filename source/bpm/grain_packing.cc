@@ -11,13 +11,6 @@ namespace ember::bpm
 {
   namespace
   {
-    template <int dim>
-    double
-    grain_volume(const double diameter)
-    {
-      return dim == 2 ? M_PI * diameter * diameter / 4 : M_PI * diameter * diameter * diameter / 6;
-    }
-
     /** A grain's centre, its squared radius (the power diagram's weight) and its mode. */
     template <int dim>
     struct Seed
@@ -50,7 +43,7 @@ namespace ember::bpm
         {
           const double d = recipe.diameters[mode];
           const auto   n = static_cast<unsigned int>(
-            std::max(1.0, std::round(volume * recipe.solids_fraction * recipe.fractions[mode] / grain_volume<dim>(d))));
+            std::max(1.0, std::round(volume * recipe.solids_fraction * recipe.fractions[mode] / particle_volume<dim>(d / 2))));
           for (unsigned int k = 0; k < n; ++k)
             {
               Seed<dim> seed{{}, d * d / 4, mode};
@@ -162,7 +155,7 @@ namespace ember::bpm
         const double      r       = particles.radius[i];
         particles.phase[i]        = Phase::binder;
         particles.grain[i]        = seeds.size();
-        particles.mass[i]         = recipe.binder_density * (dim == 2 ? M_PI * r * r : 4.0 / 3.0 * M_PI * r * r * r);
+        particles.mass[i]         = recipe.binder_density * particle_volume<dim>(r);
         particles.inverse_mass[i] = 1 / particles.mass[i];
       }
     return grain_statistics(particles, seeds, recipe, cell_volume);

@@ -8,6 +8,119 @@
 
 namespace ember::bpm
 {
+  namespace
+  {
+    /**
+     * Cells over the particles' bounding box, at least one cutoff wide, so
+     * that touching pairs lie in neighbouring cells; a sparse cloud gets
+     * wider cells rather than many empty ones.
+     */
+    template <int dim>
+    struct BinGrid
+    {
+      dealii::Tensor<1, dim>        low;
+      double                        width;
+      std::array<unsigned int, dim> n;
+
+      BinGrid(const std::vector<dealii::Tensor<1, dim>> &x, const double cutoff)
+        : low(x[0])
+        , width(cutoff)
+      {
+        dealii::Tensor<1, dim> high = x[0];
+        for (const auto &p : x)
+          for (unsigned int d = 0; d < dim; ++d)
+            {
+              low[d]  = std::min(low[d], p[d]);
+              high[d] = std::max(high[d], p[d]);
+            }
+        for (;; width *= 2)
+          {
+            for (unsigned int d = 0; d < dim; ++d)
+              n[d] = 1 + static_cast<unsigned int>((high[d] - low[d]) / width);
+            if (size() <= 4.0 * x.size() + 64)
+              break;
+          }
+      }
+
+      double
+      size() const
+      {
+        double total = 1;
+        for (unsigned int d = 0; d < dim; ++d)
+          total *= n[d];
+        return total;
+      }
+
+      std::array<unsigned int, dim>
+      coordinates(const dealii::Tensor<1, dim> &p) const
+      {
+        std::array<unsigned int, dim> c;
+        for (unsigned int d = 0; d < dim; ++d)
+          c[d] = std::min(n[d] - 1, static_cast<unsigned int>((p[d] - low[d]) / width));
+        return c;
+      }
+
+      unsigned int
+      index(const std::array<unsigned int, dim> &c) const
+      {
+        unsigned int i = 0;
+        for (int d = dim - 1; d >= 0; --d)
+          i = i * n[d] + c[d];
+        return i;
+      }
+
+      /** Call @p visit with the index of every cell within one of @p c in each direction. */
+      template <typename Visit>
+      void
+      for_each_cell_around(const std::array<unsigned int, dim> &c, const Visit &visit) const
+      {
+        std::array<int, dim> offset;
+        offset.fill(-1);
+        for (;;)
+          {
+            bool                          inside = true;
+            std::array<unsigned int, dim> other;
+            for (unsigned int d = 0; d < dim; ++d)
+              {
+                const int o = int(c[d]) + offset[d];
+                inside      = inside && o >= 0 && o < int(n[d]);
+                other[d]    = static_cast<unsigned int>(std::max(o, 0));
+              }
+            if (inside)
+              visit(index(other));
+            unsigned int d = 0;
+            for (; d < dim && offset[d] == 1; ++d)
+              offset[d] = -1;
+            if (d == dim)
+              return;
+            ++offset[d];
+          }
+      }
+    };
+
+    /** Counting sort of the particles at @p x by cell: cell b holds by_cell[start[b]] to by_cell[start[b + 1] - 1]. */
+    template <int dim>
+    void
+    sort_by_cell(const BinGrid<dim> &grid, const std::vector<dealii::Tensor<1, dim>> &x,
+                 std::vector<unsigned int> &start, std::vector<unsigned int> &by_cell, std::vector<unsigned int> &cell_of)
+    {
+      const std::size_t n_cells = static_cast<std::size_t>(grid.size());
+      start.assign(n_cells + 1, 0);
+      cell_of.resize(x.size());
+      for (std::size_t i = 0; i < x.size(); ++i)
+        {
+          cell_of[i] = grid.index(grid.coordinates(x[i]));
+          ++start[cell_of[i] + 1];
+        }
+      for (std::size_t b = 0; b < n_cells; ++b)
+        start[b + 1] += start[b];
+      by_cell.resize(x.size());
+      std::vector<unsigned int> filled(start.begin(), start.end() - 1);
+      for (std::size_t i = 0; i < x.size(); ++i)
+        by_cell[filled[cell_of[i]]++] = i;
+    }
+  } // namespace
+
   template <int dim>
   NeighbourList<dim>::NeighbourList(const double skin)
     : skin(skin)
@@ -39,103 +152,25 @@ namespace ember::bpm
     if (n == 0)
       return;
 
-    // Bins at least one cutoff wide, so touching pairs are in neighbouring bins.
-    const double cutoff = 2 * *std::max_element(particles.radius.begin(), particles.radius.end()) + skin;
-    dealii::Tensor<1, dim> low = x[0], high = x[0];
-    for (const auto &p : x)
-      for (unsigned int d = 0; d < dim; ++d)
-        {
-          low[d]  = std::min(low[d], p[d]);
-          high[d] = std::max(high[d], p[d]);
-        }
-    double width = cutoff;
-    std::array<unsigned int, dim> n_bins;
-    // A sparse cloud gets wider bins rather than many empty ones.
-    for (;; width *= 2)
+    const BinGrid<dim> grid(x, 2 * *std::max_element(particles.radius.begin(), particles.radius.end()) + skin);
+    sort_by_cell(grid, x, bin_start, by_bin, bin_of);
+    for (std::size_t i = 0; i < particles.n_owned; ++i)
       {
-        double total = 1;
-        for (unsigned int d = 0; d < dim; ++d)
-          {
-            n_bins[d] = 1 + static_cast<unsigned int>((high[d] - low[d]) / width);
-            total *= n_bins[d];
-          }
-        if (total <= 4.0 * n + 64)
-          break;
-      }
-    const auto bin_coordinates = [&](const dealii::Tensor<1, dim> &p) {
-      std::array<unsigned int, dim> c;
-      for (unsigned int d = 0; d < dim; ++d)
-        c[d] = std::min(n_bins[d] - 1, static_cast<unsigned int>((p[d] - low[d]) / width));
-      return c;
-    };
-    const auto bin_index = [&](const std::array<unsigned int, dim> &c) {
-      unsigned int index = 0;
-      for (int d = dim - 1; d >= 0; --d)
-        index = index * n_bins[d] + c[d];
-      return index;
-    };
-
-    // Counting sort of the particles by bin.
-    unsigned int total_bins = 1;
-    for (unsigned int d = 0; d < dim; ++d)
-      total_bins *= n_bins[d];
-    bin_start.assign(total_bins + 1, 0);
-    bin_of.resize(n);
-    for (std::size_t i = 0; i < n; ++i)
-      {
-        bin_of[i] = bin_index(bin_coordinates(x[i]));
-        ++bin_start[bin_of[i] + 1];
-      }
-    for (unsigned int b = 0; b < total_bins; ++b)
-      bin_start[b + 1] += bin_start[b];
-    by_bin.resize(n);
-    {
-      std::vector<unsigned int> filled(bin_start.begin(), bin_start.end() - 1);
-      for (std::size_t i = 0; i < n; ++i)
-        by_bin[filled[bin_of[i]]++] = i;
-    }
-
-    const std::size_t n_owned = particles.n_owned;
-    for (std::size_t i = 0; i < n_owned; ++i)
-      {
-        const auto c = bin_coordinates(x[i]);
-        std::array<int, dim> offset;
-        offset.fill(-1);
-        // Every bin within one of i's, in each direction.
-        for (;;)
-          {
-            bool inside = true;
-            std::array<unsigned int, dim> other;
-            for (unsigned int d = 0; d < dim; ++d)
-              {
-                const int o = int(c[d]) + offset[d];
-                inside      = inside && o >= 0 && o < int(n_bins[d]);
-                other[d]    = static_cast<unsigned int>(std::max(o, 0));
-              }
-            if (inside)
-              {
-                const unsigned int b = bin_index(other);
-                for (unsigned int k = bin_start[b]; k < bin_start[b + 1]; ++k)
-                  {
-                    const unsigned int j = by_bin[k];
-                    // Owned pairs once; an owned particle with every ghost.
-                    if (j <= i)
-                      continue;
-                    const double reach = particles.radius[i] + particles.radius[j] + skin;
-                    if ((x[j] - x[i]).norm_square() > reach * reach)
-                      continue;
-                    const auto &partners = bonds.partners(i);
-                    if (std::find(partners.begin(), partners.end(), particles.global_id[j]) == partners.end())
-                      neighbour.push_back(j);
-                  }
-              }
-            unsigned int d = 0;
-            for (; d < dim && offset[d] == 1; ++d)
-              offset[d] = -1;
-            if (d == dim)
-              break;
-            ++offset[d];
-          }
+        const auto &partners = bonds.partners(i);
+        grid.for_each_cell_around(grid.coordinates(x[i]), [&](const unsigned int b) {
+          for (unsigned int k = bin_start[b]; k < bin_start[b + 1]; ++k)
+            {
+              const unsigned int j = by_bin[k];
+              // Owned pairs once; an owned particle with every ghost.
+              if (j <= i)
+                continue;
+              const double reach = particles.radius[i] + particles.radius[j] + skin;
+              if ((x[j] - x[i]).norm_square() > reach * reach)
+                continue;
+              if (std::find(partners.begin(), partners.end(), particles.global_id[j]) == partners.end())
+                neighbour.push_back(j);
+            }
+        });
         first_neighbour[i + 1] = neighbour.size();
       }
   }

@@ -229,8 +229,11 @@ namespace
                   speed, end - start, t_c, (end - start) / t_c - 1, (end - start) / (t_c * 2.8683 / 2.87) - 1,
                   deepest, peak, deepest / peak - 1, rebound);
     else
-      std::printf("Damped Hertz impact (eta_n0 = %g): restitution %.4f, energy account closes to %.2e: %s\n",
-                  damping, rebound, system.energy_error(), system.energy_error() < 1e-4 ? "yes" : "NO");
+      {
+        const double error = system.energy_error(system.energies());
+        std::printf("Damped Hertz impact (eta_n0 = %g): restitution %.4f, energy account closes to %.2e: %s\n",
+                    damping, rebound, error, error < 1e-4 ? "yes" : "NO");
+      }
   }
 
   void

@@ -79,9 +79,12 @@ namespace ember::bpm
     {
       return energy_at_start;
     }
-    /** |total - initial - wall work| over the largest of the initial energy and the kinetic plus stored (collective). */
+    /**
+     * |total - initial - wall work| of the account @p e (from energies()) over
+     * the largest of the initial energy and the kinetic plus stored energy so far.
+     */
     double
-    energy_error() const;
+    energy_error(const EnergyAccount &e) const;
 
     /** The particles of this rank (owned, then ghosts). */
     const Particles<dim> &

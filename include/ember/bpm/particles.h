@@ -2,10 +2,19 @@
 
 #include <deal.II/base/tensor.h>
 
+#include <cmath>
 #include <vector>
 
 namespace ember::bpm
 {
+  /** The volume of a sphere of radius @p r, or in 2d the area of a disc (its volume per unit thickness). */
+  template <int dim>
+  inline double
+  particle_volume(const double r)
+  {
+    return dim == 2 ? M_PI * r * r : 4.0 / 3.0 * M_PI * r * r * r;
+  }
+
   /** The local index of a particle a rank does not hold. */
   constexpr unsigned int not_local = ~0u;
 

@@ -107,15 +107,12 @@ namespace ember
     dealii::Tensor<1, dim>
     vector_of(const Scene &scene, const std::string &path)
     {
-      const auto values = scene.get_list(path);
+      const std::size_t n = scene.get_list(path).size();
       // A 3d vector in the plane (0, 0, 0: the default) serves a 2d scene.
-      const bool in_plane = dim == 2 && values.size() == 3 && std::stod(values[2]) == 0;
-      if (values.size() != dim && !in_plane)
+      const bool in_plane = dim == 2 && n == 3 && scene.get_vector<3>(path)[2] == 0;
+      if (n != dim && !in_plane)
         scene.fail(path, "needs " + std::to_string(dim) + " coordinates in a " + std::to_string(dim) + "d scene");
-      dealii::Tensor<1, dim> v;
-      for (unsigned int d = 0; d < dim; ++d)
-        v[d] = std::stod(values[d]);
-      return v;
+      return scene.get_vector<dim>(path);
     }
   } // namespace
 
@@ -384,7 +381,7 @@ namespace ember
     dealii::Utilities::MPI::sum(mean_wall_forces, context.domain.communicator(), mean_wall_forces);
     for (double &f : mean_wall_forces)
       f /= time_step;
-    const double error = system->energy_error();
+    const double error = system->energy_error(system->energies());
     if (!std::isfinite(error))
       throw RunError("bpm: the energy is no longer finite at t = " + std::to_string(time + time_step) +
                      " s; the step " + std::to_string(last_step) + " s exceeds what the bonds and contacts allow");
@@ -444,7 +441,7 @@ namespace ember
       {"dissipated_energy", e.bonds_dissipated + e.contacts_dissipated, "J"},
       {"released_energy", e.released, "J"},
       {"wall_work", e.wall_work, "J"},
-      {"energy_error", system->energy_error(), "1"},
+      {"energy_error", system->energy_error(e), "1"},
       {"broken_bonds", double(dealii::Utilities::MPI::sum(system->bonds().broken().size(), comm)), "1"},
       {"contacts", double(dealii::Utilities::MPI::sum(system->contacts().n_contacts(), comm)), "1"},
       {"largest_overlap", dealii::Utilities::MPI::max(system->contacts().largest_overlap(), comm), "m"},
