@@ -124,18 +124,14 @@ namespace ember
       return out;
     }
 
-    /** @p all without the points of quadrants whose vertex particle (@p at_vertex) is cut. */
-    template <int dim>
+    /** @p all without the points of the quadrants at the vertices @p left_out picks. */
+    template <int dim, typename LeftOut>
     QuadrantPoints<dim>
-    without_cut_quadrants(const QuadrantPoints<dim> &      all,
-                          const std::vector<unsigned int> &at_vertex,
-                          const KernelCuts<dim> *          cuts)
+    without_quadrants(const QuadrantPoints<dim> &all, const LeftOut &left_out)
     {
-      if (cuts == nullptr)
-        return all;
       QuadrantPoints<dim> kept;
       for (unsigned int q = 0; q < all.points.size(); ++q)
-        if (!cuts->contains(at_vertex[all.corner[q]]))
+        if (!left_out(all.corner[q]))
           {
             kept.points.push_back(all.points[q]);
             kept.weights.push_back(all.weights[q]);
@@ -329,6 +325,8 @@ namespace ember
     // A nodal domain spans the cells around its vertex, on any rank: the
     // pieces go to the rank holding the particle's point.
     auto nodal_domains = integrate_nodal_domains();
+    if (cuts != nullptr)
+      stop_if_uncovered();
     gather_at_point_owners(nodal_domains, point_rank, domain.communicator());
     std::map<unsigned int, std::vector<double>> measures;
     for (const auto &[I, m] : vertex_measure)
@@ -351,27 +349,49 @@ namespace ember
     const auto &                             cloud = basis.particles();
     const dealii::FE_Q<dim>                  q1(1);
     const unsigned int                       n_gauss = basis.nodal_domain_points_per_direction();
+    const std::vector<bool>                  refresh = vertices_to_refresh();
     for (const auto &cell : domain.triangulation().active_cell_iterators())
       if (cell->is_locally_owned())
         {
           // The cell's candidates are its Gauss data's: the particles at its vertices are among them.
           const auto &g         = gauss.cell(cell);
           const auto  at_vertex = vertex_particles(cell, g, cloud);
-          // A failed particle's quadrants are holes: no kernel reaches inside them.
-          const QuadrantPoints<dim>     quadrants = without_cut_quadrants(quadrant_points<dim>(cell, n_gauss), at_vertex, cuts);
+          // A failed particle's quadrants are holes: no kernel reaches inside
+          // them. Those of particles no new cut reaches keep the layout's rows.
+          std::vector<bool> skipped(at_vertex.size());
+          for (const unsigned int v : cell->vertex_indices())
+            if (!refresh[cell->vertex_index(v)])
+              {
+                skipped[v] = true;
+                kept_rows.insert(at_vertex[v]);
+              }
+          const QuadrantPoints<dim> quadrants =
+            without_quadrants(quadrant_points<dim>(cell, n_gauss), [&](const unsigned int v) {
+              return skipped[v] || (cuts != nullptr && cuts->contains(at_vertex[v]));
+            });
+          for (const unsigned int v : cell->vertex_indices())
+            for (unsigned int q = 0; q < g.n_points(); ++q)
+              vertex_measure[at_vertex[v]] += q1.shape_value(v, basis.cell_quadrature().point(q)) * g.JxW[q];
+          cells[cell->active_cell_index()].vertex_particle = at_vertex;
+          if (quadrants.points.empty())
+            continue;
           const dealii::Quadrature<dim> quadrature(quadrants.points, quadrants.weights);
           ShapeData<dim>                shapes;
+          std::vector<unsigned int>     owner; // the particle whose nodal domain holds each point
+          for (const unsigned int corner : quadrants.corner)
+            owner.push_back(at_vertex[corner]);
           // Far from every cut no window is cut: the segment tests are skipped.
-          basis.reinit(cell, quadrature, shapes, cuts != nullptr && cuts->near(cell->bounding_box()) ? cuts : nullptr);
+          if (!reinit_or_mark_uncovered(cell,
+                                        quadrature,
+                                        shapes,
+                                        cuts != nullptr && cuts->near(cell->bounding_box()) ? cuts : nullptr,
+                                        owner))
+            continue; // its particles are cut and the integration built again (stop_if_uncovered)
           dealii::FEValues<dim> geometry(dealii::StaticMappingQ1<dim>::mapping,
                                          q1,
                                          quadrature,
                                          dealii::update_jacobians | dealii::update_quadrature_points);
           geometry.reinit(cell);
-          for (const unsigned int v : cell->vertex_indices())
-            for (unsigned int q = 0; q < g.n_points(); ++q)
-              vertex_measure[at_vertex[v]] += q1.shape_value(v, basis.cell_quadrature().point(q)) * g.JxW[q];
-          cells[cell->active_cell_index()].vertex_particle = at_vertex;
           for (unsigned int q = 0; q < quadrature.size(); ++q)
             {
               const unsigned int I = at_vertex[quadrants.corner[q]];
@@ -408,7 +428,7 @@ namespace ember
           for (unsigned int i = 0; i < dofs.size(); ++i)
             place[dofs[i]] = i;
           for (unsigned int q = 0; q < old.n_points(); ++q)
-            if (nodal_domains.count(nodal.particle[q]) > 0) // a cut particle has none
+            if (kept_rows.count(nodal.particle[q]) == 0 && nodal_domains.count(nodal.particle[q]) > 0) // a cut particle has none
             for (const auto &[J, g] : nodal_domains.at(nodal.particle[q]).gradient)
               if (place.count(J) == 0)
                 {
@@ -426,6 +446,11 @@ namespace ember
             nodal.hessians.reinit(dofs.size(), old.n_points());
           for (unsigned int q = 0; q < old.n_points(); ++q)
             {
+              if (kept_rows.count(nodal.particle[q]) > 0)
+                {
+                  keep_layout_point(cell, q);
+                  continue;
+                }
               if (nodal_domains.count(nodal.particle[q]) == 0)
                 continue; // a cut particle: its rows stay empty
               const NodalDomain<dim> &nd = nodal_domains.at(nodal.particle[q]);
@@ -455,6 +480,45 @@ namespace ember
         }
   }
 
+  template <int dim>
+  std::vector<bool>
+  NodalIntegration<dim>::vertices_to_refresh() const
+  {
+    // Every rank holding a point of the particle at a vertex holds (owned or
+    // ghost) every cell at that vertex, and all ranks know all cuts: they agree.
+    const auto &      tria = domain.triangulation();
+    std::vector<bool> refresh(tria.n_vertices(), layout == nullptr || cuts == nullptr);
+    if (layout == nullptr || cuts == nullptr)
+      return refresh;
+    for (const auto &cell : tria.active_cell_iterators())
+      if (!cell->is_artificial() && cuts->near(cell->bounding_box(), layout->n_cut_quadrants))
+        for (const unsigned int v : cell->vertex_indices())
+          refresh[cell->vertex_index(v)] = true;
+    return refresh;
+  }
+
+  template <int dim>
+  void
+  NodalIntegration<dim>::keep_layout_point(const cell_iterator &cell, const unsigned int q)
+  {
+    const NodalCell &from = layout->cells[cell->active_cell_index()];
+    NodalCell &      to   = cells[cell->active_cell_index()];
+    if (from.particle.at(q) != to.particle[q] || from.data.dof_indices != to.data.dof_indices)
+      throw RunError("nodal integration: a rebuild around cuts assigned particle " + std::to_string(to.particle[q]) +
+                     " another point or other unknowns than the integration it replaces");
+    to.data.points[q]   = from.data.points[q];
+    to.data.JxW[q]      = from.data.JxW[q];
+    to.data.mesh_JxW[q] = from.data.mesh_JxW[q];
+    to.moments[q]       = from.moments[q];
+    for (unsigned int i = 0; i < to.data.n_dofs(); ++i)
+      {
+        to.data.values(i, q)    = from.data.values(i, q);
+        to.data.gradients(i, q) = from.data.gradients(i, q);
+        if (to.hessians.n_elements() > 0)
+          to.hessians(i, q) = from.hessians(i, q);
+      }
+  }
+
   template void sum_over_ranks(const CRKBasis<2> &, MPI_Comm, std::map<unsigned int, std::vector<double>> &);
   template void sum_over_ranks(const CRKBasis<3> &, MPI_Comm, std::map<unsigned int, std::vector<double>> &);
   template void NodalIntegration<2>::smooth_over_nodal_domains(const std::map<unsigned int, unsigned int> &);
@@ -463,4 +527,8 @@ namespace ember
   template std::map<unsigned int, internal::NodalDomainSums<3>> NodalIntegration<3>::integrate_nodal_domains();
   template void NodalIntegration<2>::take_smoothed_rows(const std::map<unsigned int, internal::NodalDomainSums<2>> &);
   template void NodalIntegration<3>::take_smoothed_rows(const std::map<unsigned int, internal::NodalDomainSums<3>> &);
+  template std::vector<bool> NodalIntegration<2>::vertices_to_refresh() const;
+  template std::vector<bool> NodalIntegration<3>::vertices_to_refresh() const;
+  template void NodalIntegration<2>::keep_layout_point(const cell_iterator &, unsigned int);
+  template void NodalIntegration<3>::keep_layout_point(const cell_iterator &, unsigned int);
 } // namespace ember

@@ -355,7 +355,7 @@ namespace ember
           << rcond << ") at x = (" << x
           << "): too few particles cover this point; raise Discretization/CRK/Normalized support size (now "
           << normalized_support << ")";
-    throw RunError(where.str());
+    throw UncoveredPoint(where.str());
   }
 
   template <int dim>

@@ -185,6 +185,7 @@ namespace ember
   {
     particles.clear();
     quadrants.clear();
+    holes.clear();
     bins.clear();
     std::size_t k = 0;
     for (auto n = static_cast<std::size_t>(values.at(k++)); n > 0; --n)
@@ -205,17 +206,12 @@ namespace ember
   {
     const unsigned int index = quadrants.size();
     quadrants.push_back(quadrant);
+    holes.push_back(make_hole(quadrant));
     std::array<long, dim> lo, hi;
     for (unsigned int d = 0; d < dim; ++d)
       {
-        double min = quadrant[0][d], max = quadrant[0][d];
-        for (const auto &p : quadrant)
-          {
-            min = std::min(min, p[d]);
-            max = std::max(max, p[d]);
-          }
-        lo[d] = static_cast<long>(std::floor(min / bin_size));
-        hi[d] = static_cast<long>(std::floor(max / bin_size));
+        lo[d] = static_cast<long>(std::floor(holes.back().lo[d] / bin_size));
+        hi[d] = static_cast<long>(std::floor(holes.back().hi[d] / bin_size));
       }
     for_each_bin<dim>(lo, hi, [&](const std::array<long, dim> &bin) { bins[bin].push_back(index); });
   }
@@ -250,24 +246,18 @@ namespace ember
     }
 
     /**
-     * Whether the segment a -> b runs through the convex quadrilateral @p q
-     * (its corners in order round it) for a positive length. A segment that
-     * only touches it, or ends on its boundary coming from outside, is not
-     * blocked; one along an edge between two quadrants of the same hole is
-     * (closed half-planes).
+     * The convex quadrilateral @p q (its corners in order round it) as its
+     * four edges' inward half-planes. Closed half-planes: a segment along an
+     * edge between two quadrants of the same hole is blocked.
      */
-    bool
-    passes_through_quadrilateral(const std::array<dealii::Point<2>, 4> &q,
-                                 const dealii::Point<2> &               a,
-                                 const dealii::Point<2> &               b)
+    std::array<typename KernelCuts<2>::HalfSpace, 4>
+    quadrilateral_sides(const std::array<dealii::Point<2>, 4> &q)
     {
-      const dealii::Tensor<1, 2> s = b - a;
       // Orientation of the quadrilateral, so that the normals point inwards.
       const double area = (q[1] - q[0])[0] * (q[2] - q[0])[1] - (q[1] - q[0])[1] * (q[2] - q[0])[0] +
                           (q[2] - q[0])[0] * (q[3] - q[0])[1] - (q[2] - q[0])[1] * (q[3] - q[0])[0];
-      const double sign  = area > 0 ? 1.0 : -1.0;
-      const double scale = std::max((q[2] - q[0]).norm(), (q[3] - q[1]).norm());
-      double       t_in = 0, t_out = 1;
+      const double sign = area > 0 ? 1.0 : -1.0;
+      std::array<typename KernelCuts<2>::HalfSpace, 4> sides;
       for (unsigned int e = 0; e < 4; ++e)
         {
           const dealii::Point<2> &p0 = q[e], &p1 = q[(e + 1) % 4];
@@ -275,21 +265,20 @@ namespace ember
           inward[0] = -sign * (p1 - p0)[1];
           inward[1] = sign * (p1 - p0)[0];
           inward /= inward.norm();
-          if (!clip<2>(p0, inward, a, s, scale, t_in, t_out))
-            return false;
+          sides[e] = {p0, inward};
         }
-      return (t_out - t_in) * s.norm() > 1e-9 * scale;
+      return sides;
     }
 
-    /** The same for the tetrahedron @p t (closed half-spaces; a flat one blocks nothing). */
+    /**
+     * The tetrahedron @p t as its four faces' inward half-spaces, or false
+     * for a flat one (which blocks nothing).
+     */
     bool
-    passes_through_tetrahedron(const std::array<dealii::Point<3>, 4> &t,
-                               const dealii::Point<3> &               a,
-                               const dealii::Point<3> &               b,
-                               const double                           scale)
+    tetrahedron_sides(const std::array<dealii::Point<3>, 4> &              t,
+                      const double                                         scale,
+                      std::array<typename KernelCuts<3>::HalfSpace, 4> &sides)
     {
-      const dealii::Tensor<1, 3> s = b - a;
-      double                     t_in = 0, t_out = 1;
       for (unsigned int opposite = 0; opposite < 4; ++opposite)
         {
           const dealii::Point<3> &p0 = t[(opposite + 1) % 4], &p1 = t[(opposite + 2) % 4], &p2 = t[(opposite + 3) % 4];
@@ -302,26 +291,21 @@ namespace ember
             inward *= -1;
           if (std::abs(inward * (t[opposite] - p0)) < 1e-9 * scale)
             return false;
-          if (!clip<3>(p0, inward, a, s, scale, t_in, t_out))
-            return false;
+          sides[opposite] = {p0, inward};
         }
-      return (t_out - t_in) * s.norm() > 1e-9 * scale;
+      return true;
     }
 
     /**
-     * The same for the octant of lexicographic @p corners: its six faces,
-     * each cut into four triangles about its centre, make 24 tetrahedra
-     * with the octant's centre.
+     * The octant of lexicographic @p corners as 24 tetrahedra: its six faces,
+     * each cut into four triangles about its centre, with the octant's centre.
      */
-    bool
-    passes_through_octant(const std::array<dealii::Point<3>, 8> &corners,
-                          const dealii::Point<3> &               a,
-                          const dealii::Point<3> &               b)
+    void
+    octant_tetrahedra(const std::array<dealii::Point<3>, 8> &corners, typename KernelCuts<3>::Hole &hole)
     {
       dealii::Point<3> centre;
       for (const auto &p : corners)
         centre += p / 8.;
-      const double scale = std::max((corners[7] - corners[0]).norm(), (corners[6] - corners[1]).norm());
       for (unsigned int d = 0; d < 3; ++d)
         for (unsigned int side = 0; side < 2; ++side)
           {
@@ -333,45 +317,86 @@ namespace ember
             for (const unsigned int k : round)
               face_centre += corners[k] / 4.;
             for (unsigned int k = 0; k < 4; ++k)
-              if (passes_through_tetrahedron({centre, face_centre, corners[round[k]], corners[round[(k + 1) % 4]]}, a, b, scale))
-                return true;
+              {
+                std::array<typename KernelCuts<3>::HalfSpace, 4> sides;
+                if (tetrahedron_sides({centre, face_centre, corners[round[k]], corners[round[(k + 1) % 4]]},
+                                      hole.scale,
+                                      sides))
+                  hole.pieces.push_back(sides);
+              }
           }
-      return false;
-    }
-
-    /** Whether the segment a -> b runs through @p quadrant (2d) or octant (3d), grown by @p margin about its centroid. */
-    template <int dim>
-    bool
-    passes_through(const typename KernelCuts<dim>::Quadrant &quadrant,
-                   const dealii::Point<dim> &                a,
-                   const dealii::Point<dim> &                b,
-                   const double                              margin)
-    {
-      dealii::Point<dim> centroid;
-      for (const auto &p : quadrant)
-        centroid += p / double(quadrant.size());
-      typename KernelCuts<dim>::Quadrant grown;
-      for (unsigned int k = 0; k < quadrant.size(); ++k)
-        grown[k] = centroid + (1 + margin) * (quadrant[k] - centroid);
-      // Most segments pass far from most quadrants: their boxes tell.
-      for (unsigned int d = 0; d < dim; ++d)
-        {
-          double lo = grown[0][d], hi = grown[0][d];
-          for (const auto &p : grown)
-            {
-              lo = std::min(lo, p[d]);
-              hi = std::max(hi, p[d]);
-            }
-          const double slack = 1e-9 * (hi - lo);
-          if (std::max(a[d], b[d]) < lo - slack || std::min(a[d], b[d]) > hi + slack)
-            return false;
-        }
-      if constexpr (dim == 2)
-        return passes_through_quadrilateral(grown, a, b);
-      else
-        return passes_through_octant(grown, a, b);
     }
   } // namespace
+
+  template <int dim>
+  typename KernelCuts<dim>::Hole
+  KernelCuts<dim>::make_hole(const Quadrant &quadrant)
+  {
+    // The segment tests took the quadrant about its centroid grown by the
+    // margin, 0 included: the same corners keep their results bit for bit.
+    Hole hole;
+    for (const auto &p : quadrant)
+      hole.centroid += p / double(quadrant.size());
+    Quadrant corners;
+    for (unsigned int k = 0; k < quadrant.size(); ++k)
+      corners[k] = hole.centroid + 1.0 * (quadrant[k] - hole.centroid);
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        hole.lo[d] = hole.hi[d] = corners[0][d];
+        for (const auto &p : corners)
+          {
+            hole.lo[d] = std::min(hole.lo[d], p[d]);
+            hole.hi[d] = std::max(hole.hi[d], p[d]);
+          }
+      }
+    if constexpr (dim == 2)
+      {
+        hole.scale = std::max((corners[2] - corners[0]).norm(), (corners[3] - corners[1]).norm());
+        hole.pieces.push_back(quadrilateral_sides(corners));
+      }
+    else
+      {
+        hole.scale = std::max((corners[7] - corners[0]).norm(), (corners[6] - corners[1]).norm());
+        octant_tetrahedra(corners, hole);
+      }
+    return hole;
+  }
+
+  template <int dim>
+  bool
+  KernelCuts<dim>::passes_through(const Hole &              hole,
+                                  const dealii::Point<dim> &a,
+                                  const dealii::Point<dim> &b,
+                                  const double              margin)
+  {
+    // Grown by the margin about the centroid, a piece keeps its normals.
+    const double growth = 1 + margin;
+    const auto   grown  = [&](const dealii::Point<dim> &p) {
+      return margin == 0 ? p : hole.centroid + growth * (p - hole.centroid);
+    };
+    // Most segments pass far from most holes: their boxes tell.
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        const double lo = grown(hole.lo)[d], hi = grown(hole.hi)[d], slack = 1e-9 * (hi - lo);
+        if (std::max(a[d], b[d]) < lo - slack || std::min(a[d], b[d]) > hi + slack)
+          return false;
+      }
+    // Through a convex piece for a positive length: a segment that only
+    // touches it, or ends on its boundary coming from outside, is not blocked.
+    const dealii::Tensor<1, dim> s     = b - a;
+    const double                 scale = margin == 0 ? hole.scale : growth * hole.scale;
+    for (const auto &piece : hole.pieces)
+      {
+        double t_in = 0, t_out = 1;
+        bool   left = true;
+        for (const HalfSpace &side : piece)
+          if (!(left = clip<dim>(grown(side.point), side.inward, a, s, scale, t_in, t_out)))
+            break;
+        if (left && (t_out - t_in) * s.norm() > 1e-9 * scale)
+          return true;
+      }
+    return false;
+  }
 
   template <int dim>
   bool
@@ -392,7 +417,7 @@ namespace ember
       const auto bin = bins.find(key);
       if (bin != bins.end())
         for (const unsigned int k : bin->second)
-          if (passes_through<dim>(quadrants[k], a, b, margin))
+          if (passes_through(holes[k], a, b, margin))
             {
               blocked = true;
               return;
@@ -403,9 +428,9 @@ namespace ember
 
   template <int dim>
   bool
-  KernelCuts<dim>::near(const dealii::BoundingBox<dim> &box) const
+  KernelCuts<dim>::near(const dealii::BoundingBox<dim> &box, const unsigned int first_quadrant) const
   {
-    if (quadrants.empty())
+    if (quadrants.size() <= first_quadrant)
       return false;
     dealii::Point<dim>    lo_point = box.get_boundary_points().first, hi_point = box.get_boundary_points().second;
     std::array<long, dim> lo, hi;
@@ -423,17 +448,11 @@ namespace ember
         return;
       for (const unsigned int k : bin->second)
         {
+          if (k < first_quadrant)
+            continue;
           bool overlaps = true;
           for (unsigned int d = 0; d < dim && overlaps; ++d)
-            {
-              double q_lo = quadrants[k][0][d], q_hi = quadrants[k][0][d];
-              for (const auto &p : quadrants[k])
-                {
-                  q_lo = std::min(q_lo, p[d]);
-                  q_hi = std::max(q_hi, p[d]);
-                }
-              overlaps = q_hi >= lo_point[d] && q_lo <= hi_point[d];
-            }
+            overlaps = holes[k].hi[d] >= lo_point[d] && holes[k].lo[d] <= hi_point[d];
           if (overlaps)
             {
               found = true;

@@ -54,10 +54,16 @@ namespace ember
       {
         const Located located = locate_particles();
         evaluate_points(assign_particles(located, needs_point), keep_hessians);
+        if (cuts != nullptr)
+          stop_if_uncovered();
         if (rule == Rule::conforming)
           smooth_over_nodal_domains(located.point_rank);
         if (cuts != nullptr)
           clear_cut_points();
+      }
+    catch (const UncoveredParticles &)
+      {
+        throw; // every rank throws it, after the same collective
       }
     catch (const std::exception &e)
       {
@@ -68,12 +74,20 @@ namespace ember
         throw RunError(message);
     if (rule == Rule::corrected)
       correct_test_gradients();
-    relevant = basis.locally_relevant_dofs();
+    // The unknowns the points reach, sorted first: IndexSet::add_index one
+    // by one into an uncompressed set costs a copy of its ranges each.
+    std::vector<dealii::types::global_dof_index> reached;
     for (const auto &cell : tria.active_cell_iterators())
       if (cell->is_locally_owned())
         for (const auto J : cells[cell->active_cell_index()].data.dof_indices)
-          relevant.add_index(J);
+          reached.push_back(J);
+    std::sort(reached.begin(), reached.end());
+    reached.erase(std::unique(reached.begin(), reached.end()), reached.end());
+    relevant = basis.locally_relevant_dofs();
+    relevant.add_indices(reached.begin(), reached.end());
     relevant.compress();
+    n_cut_quadrants = cuts != nullptr ? cuts->n_quadrants() : 0;
+    kept_rows.clear();
     n_points      = dealii::Utilities::MPI::sum(n_points, comm);
     n_empty_cells = dealii::Utilities::MPI::sum(n_empty_cells, comm);
     if (n_points != basis.n_dofs())
@@ -236,8 +250,12 @@ namespace ember
         evaluated.push_back(q);
     const unsigned int              ne = evaluated.size();
     std::vector<dealii::Point<dim>> unit;
+    std::vector<unsigned int>       owner; // the particle of each evaluated point
     for (const unsigned int q : evaluated)
-      unit.push_back(assigned[q].unit);
+      {
+        unit.push_back(assigned[q].unit);
+        owner.push_back(assigned[q].particle);
+      }
     if (keep_hessians)
       for (const unsigned int q : evaluated)
         for (unsigned int d = 0; d < dim; ++d)
@@ -246,12 +264,19 @@ namespace ember
               dealii::Point<dim> x = cloud.position(assigned[q].particle);
               x[d] += sign * delta;
               unit.push_back(mapping.transform_real_to_unit_cell(cell, x));
+              owner.push_back(assigned[q].particle);
             }
     ShapeData<dim> raw;
     // Far from every cut no window is cut: the segment tests are skipped.
     const KernelCuts<dim> *near_cuts = cuts != nullptr && cuts->near(cell->bounding_box()) ? cuts : nullptr;
     if (ne > 0)
-      basis.reinit(cell, dealii::Quadrature<dim>(unit, std::vector<double>(unit.size(), 1.0)), raw, near_cuts);
+      {
+        // An uncovered point's particle is cut and the integration built
+        // again (stop_if_uncovered): this cell's data would be discarded.
+        if (!reinit_or_mark_uncovered(
+              cell, dealii::Quadrature<dim>(unit, std::vector<double>(unit.size(), 1.0)), raw, near_cuts, owner))
+          return;
+      }
     else
       {
         // Every point of the cell is cut: its unknowns are the Gauss data's, reaching none of them.
@@ -346,6 +371,60 @@ namespace ember
         hessians(i, q) = 0.5 * (h + dealii::transpose(h));
       }
   }
+
+  template <int dim>
+  bool
+  NodalIntegration<dim>::reinit_or_mark_uncovered(const cell_iterator &            cell,
+                                                  const dealii::Quadrature<dim> &  points,
+                                                  ShapeData<dim> &                 shapes,
+                                                  const KernelCuts<dim> *          near_cuts,
+                                                  const std::vector<unsigned int> &owner)
+  {
+    try
+      {
+        basis.reinit(cell, points, shapes, near_cuts);
+        return true;
+      }
+    catch (const UncoveredPoint &)
+      {
+        // Without cuts nothing but a too small support leaves a point
+        // uncovered: the basis' own message says so.
+        if (near_cuts == nullptr)
+          throw;
+      }
+    // Which points: each alone (rare, so the cost does not matter).
+    for (unsigned int q = 0; q < points.size(); ++q)
+      try
+        {
+          ShapeData<dim> one;
+          basis.reinit(cell, dealii::Quadrature<dim>(std::vector<dealii::Point<dim>>{points.point(q)}), one, near_cuts);
+        }
+      catch (const UncoveredPoint &)
+        {
+          uncovered.insert(owner[q]);
+        }
+    return false;
+  }
+
+  template <int dim>
+  void
+  NodalIntegration<dim>::stop_if_uncovered() const
+  {
+    std::vector<unsigned int> all;
+    const std::vector<unsigned int> mine(uncovered.begin(), uncovered.end());
+    for (const auto &theirs : dealii::Utilities::MPI::all_gather(domain.communicator(), mine))
+      all.insert(all.end(), theirs.begin(), theirs.end());
+    std::sort(all.begin(), all.end());
+    all.erase(std::unique(all.begin(), all.end()), all.end());
+    if (!all.empty())
+      throw UncoveredParticles(all);
+  }
+
+  UncoveredParticles::UncoveredParticles(std::vector<unsigned int> uncovered)
+    : RunError("nodal integration: " + std::to_string(uncovered.size()) +
+               " particles have points that too few particles cover past the kernel cuts")
+    , particles(std::move(uncovered))
+  {}
 
   template <int dim>
   bool

@@ -8,6 +8,7 @@
 #include <deal.II/fe/mapping_q_cache.h>
 #include <deal.II/grid/grid_tools_cache.h>
 
+#include <ember/base/input_error.h>
 #include <ember/discretization/basis.h>
 #include <ember/discretization/fe_values_cache.h>
 #include <ember/rk/domain_distance.h>
@@ -23,6 +24,18 @@ namespace ember
   class Scene;
   template <int dim>
   class KernelCuts;
+
+  /**
+   * A point where the moment matrix is singular or ill-conditioned: too few
+   * particles cover it. Its own type so that a rebuild around kernel cuts
+   * can tell it from other failures and break off the particle whose nodal
+   * domain holds the point (NodalIntegration's UncoveredParticles).
+   */
+  class UncoveredPoint : public RunError
+  {
+  public:
+    using RunError::RunError;
+  };
 
   /**
    * Conforming reproducing kernel particles as a Basis: the unknowns are the

@@ -55,17 +55,18 @@ namespace ember
                  const dealii::Point<dim> &                                        position);
 
     /**
-     * Cut the nodal domains @p quadrants of @p particles (each rank gives
-     * those it found failed; collective: every rank receives them all).
-     * Returns the number of particles newly cut over all ranks.
-     */
-    /**
      * The quadrant of @p corners (lexicographic about the vertex) reflected
      * across its side that lies in the cell's face normal to direction
      * @p direction (a boundary face), in lexicographic order too.
      */
     static Quadrant
     mirrored(const Quadrant &corners, unsigned int direction);
+
+    /**
+     * Cut the nodal domains @p quadrants of @p particles (each rank gives
+     * those it found failed; collective: every rank receives them all).
+     * Returns the number of particles newly cut over all ranks.
+     */
     unsigned int
     cut(MPI_Comm comm, const std::map<unsigned int, std::vector<Quadrant>> &quadrants);
 
@@ -88,10 +89,18 @@ namespace ember
      * with an end in @p box could pass through a cut quadrant: whether some
      * quadrant's box meets @p box grown by the bin size. Where not, no
      * window evaluated in @p box is cut, and the segment tests can be
-     * skipped.
+     * skipped. Only the quadrants from @p first_quadrant on count: those
+     * cut since a moment known.
      */
     bool
-    near(const dealii::BoundingBox<dim> &box) const;
+    near(const dealii::BoundingBox<dim> &box, unsigned int first_quadrant = 0) const;
+
+    /** How many quadrants are cut (they are numbered in the order cut: near's @p first_quadrant). */
+    unsigned int
+    n_quadrants() const
+    {
+      return quadrants.size();
+    }
 
     /** Whether particle @p I's nodal domain is cut (it has failed). */
     bool
@@ -106,13 +115,38 @@ namespace ember
       return particles.size();
     }
 
+    /** A closed half-space: a point on its plane and the unit normal into it. */
+    struct HalfSpace
+    {
+      dealii::Point<dim>     point;
+      dealii::Tensor<1, dim> inward;
+    };
+    /**
+     * A cut quadrant ready for segment tests, computed once when it is cut:
+     * its box and centroid, and the convex pieces that make it (2d: the
+     * quadrilateral; 3d: the octant's 24 tetrahedra, flat ones left out),
+     * each as its four half-spaces.
+     */
+    struct Hole
+    {
+      dealii::Point<dim>                     centroid, lo, hi;
+      double                                 scale = 0;
+      std::vector<std::array<HalfSpace, 4>> pieces;
+    };
+
   private:
     void
     insert(const Quadrant &quadrant);
+    static Hole
+    make_hole(const Quadrant &quadrant);
+    /** Whether the segment a -> b runs through @p hole, grown by @p margin about its centroid, for a positive length. */
+    static bool
+    passes_through(const Hole &hole, const dealii::Point<dim> &a, const dealii::Point<dim> &b, double margin);
 
     double                                           bin_size;
     std::set<unsigned int>                           particles;
     std::vector<Quadrant>                            quadrants;
+    std::vector<Hole>                                holes; // by quadrant
     std::map<std::array<long, dim>, std::vector<unsigned int>> bins;
   };
 } // namespace ember

@@ -4,11 +4,13 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/tensor.h>
 
+#include <ember/base/input_error.h>
 #include <ember/discretization/basis.h>
 #include <ember/discretization/quadrature_point_state.h>
 #include <ember/discretization/shape_data.h>
 
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -36,6 +38,20 @@ namespace ember
   template <int dim>
   void
   sum_over_ranks(const CRKBasis<dim> &basis, MPI_Comm comm, std::map<unsigned int, std::vector<double>> &values);
+
+  /**
+   * Thrown by a NodalIntegration built with kernel cuts when points of the
+   * nodal domains (or their second derivatives' difference points) of
+   * @p particles are covered by too few particles seen past the cuts for a
+   * linear reproduction. Collective: every rank throws it with the same
+   * particles, which must be cut too before the integration is built again.
+   */
+  class UncoveredParticles : public RunError
+  {
+  public:
+    explicit UncoveredParticles(std::vector<unsigned int> particles);
+    std::vector<unsigned int> particles;
+  };
 
   /**
    * Nodal integration of a CRK basis (doc/mechanics.md, "Nodal integration
@@ -88,7 +104,10 @@ namespace ember
      * nodal domains, and a failed particle's own point reaches no unknown
      * (its F stays the identity, its stress zero). With @p layout (the
      * integration this one replaces) every cell keeps that one's list of
-     * unknowns, in its order, so that what indexes into it stays valid.
+     * unknowns, in its order, so that what indexes into it stays valid; and
+     * the smoothed rows of the particles whose nodal domains no cut made
+     * since @p layout can reach are taken from it, not integrated again
+     * (they would come out the same, bit for bit).
      */
     NodalIntegration(const CRKBasis<dim> &    basis,
                      const ShapeCache<dim> &  gauss,
@@ -216,6 +235,21 @@ namespace ember
     same_windows(const std::vector<dealii::types::global_dof_index> &particles,
                  const dealii::Point<dim> &                          a,
                  const dealii::Point<dim> &                          b) const;
+    /**
+     * basis.reinit of @p points in @p cell, with @p near_cuts (or null).
+     * Near cuts, a point that too few particles cover puts its particle
+     * (@p owner, by point) among the uncovered ones, and false is returned;
+     * elsewhere it is an error.
+     */
+    bool
+    reinit_or_mark_uncovered(const cell_iterator &             cell,
+                             const dealii::Quadrature<dim> &   points,
+                             ShapeData<dim> &                  shapes,
+                             const KernelCuts<dim> *           near_cuts,
+                             const std::vector<unsigned int> & owner);
+    /** Collective: throw UncoveredParticles if any rank found some. */
+    void
+    stop_if_uncovered() const;
     /** Empty the rows of the points of failed (cut) particles: they reach no unknown. */
     void
     clear_cut_points();
@@ -233,6 +267,23 @@ namespace ember
     unsigned int            n_points = 0, n_empty_cells = 0;
     /** scni: int N_v w dV over the cells around each particle's vertex (by particle id). */
     std::map<unsigned int, double> vertex_measure;
+    /**
+     * By mesh vertex: whether a cut made since the layout can reach a cell
+     * at the vertex (every vertex without a layout), so that the nodal
+     * domain of the particle there is integrated again.
+     */
+    std::vector<bool>
+    vertices_to_refresh() const;
+    /** Take point @p q of @p cell, whose particle's nodal domain did not change, from the layout. */
+    void
+    keep_layout_point(const cell_iterator &cell, unsigned int q);
+
+    /** How many quadrants the cuts had when this integration was built. */
+    unsigned int n_cut_quadrants = 0;
+    /** The particles whose smoothed rows come from the layout (this rank's, while building). */
+    std::set<unsigned int> kept_rows;
+    /** The particles of points that too few particles cover (this rank's, while building). */
+    std::set<unsigned int> uncovered;
     /** The largest |xi_J| h_J: the correction against a gradient's size. */
     double largest_correction = 0;
   };

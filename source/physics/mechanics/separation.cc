@@ -22,6 +22,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <set>
 
 namespace ember
 {
@@ -119,40 +120,15 @@ namespace ember
     // The look costs too, found or not: the timer holds both.
     dealii::TimerOutput::Scope scope(context.timer, "mechanics: kernel cuts");
     substeps_since_separation = 0;
-    const auto &                                                  crk  = dynamic_cast<const CRKBasis<dim> &>(basis());
-    const auto &                                                  tria = context.domain.triangulation();
-    std::map<unsigned int, std::vector<typename KernelCuts<dim>::Quadrant>> found;
-    for (const auto &cell : tria.active_cell_iterators())
-      if (cell->is_locally_owned())
-        for (unsigned int q = 0; q < cell_shape(cell).n_points(); ++q)
-          {
-            const unsigned int I = nodal->particle(cell, q);
-            if (!cuts->contains(I) && material(cell).failed(material_state.at(cell, q)))
-              found[I] = KernelCuts<dim>::nodal_domain(cell, crk.particles().position(I));
-          }
-    unsigned int added = cuts->cut(context.domain.communicator(), found);
+    unsigned int added        = cut_nodal_domains([&](const cell_iterator &cell, const unsigned int q, unsigned int) {
+      return material(cell).failed(material_state.at(cell, q));
+    });
     if (added == 0)
       return;
-    // A particle the cuts leave seeing too few others for a linear
-    // reproduction breaks off with them (a piece of one particle), until none does.
-    for (unsigned int more = 1; more > 0; added += more)
-      {
-        std::map<unsigned int, std::vector<typename KernelCuts<dim>::Quadrant>> isolated;
-        for (const auto &cell : tria.active_cell_iterators())
-          if (cell->is_locally_owned())
-            for (unsigned int q = 0; q < cell_shape(cell).n_points(); ++q)
-              {
-                const unsigned int I = nodal->particle(cell, q);
-                // Far from every cut a particle sees all it saw before.
-                if (!cuts->contains(I) && cuts->near(cell->bounding_box()) &&
-                    !sees_enough_particles(crk.particles(), *cuts, I, cell_shape(cell).dof_indices))
-                  isolated[I] = KernelCuts<dim>::nodal_domain(cell, crk.particles().position(I));
-              }
-        more = cuts->cut(context.domain.communicator(), isolated);
-      }
+    added += break_off_isolated();
     // F before the cut, for the corrections K that keep the material's F continuous.
     const std::vector<dealii::Tensor<2, 3>> F_old  = kinematic_gradients();
-    const auto                              before = rebuild_around_cuts();
+    const auto                              before = rebuild_around_cuts(&added);
     refit_coefficients(*before);
     carry_cut_corrections(F_old, kinematic_gradients());
     if (nodal_stabilization)
@@ -163,6 +139,41 @@ namespace ember
     ++n_kernel_cuts;
     context.log << "  mechanics: t = " << time_now << " s: " << added << " particles failed or broke off, kernels cut ("
                 << cuts->n_cut_particles() << " in all)" << std::endl;
+  }
+
+  template <int dim>
+  unsigned int
+  Mechanics<dim>::cut_nodal_domains(
+    const std::function<bool(const cell_iterator &, unsigned int, unsigned int)> &chosen)
+  {
+    const auto &                                                            crk = dynamic_cast<const CRKBasis<dim> &>(basis());
+    std::map<unsigned int, std::vector<typename KernelCuts<dim>::Quadrant>> found;
+    for (const auto &cell : context.domain.triangulation().active_cell_iterators())
+      if (cell->is_locally_owned())
+        for (unsigned int q = 0; q < cell_shape(cell).n_points(); ++q)
+          {
+            const unsigned int I = nodal->particle(cell, q);
+            if (!cuts->contains(I) && chosen(cell, q, I))
+              found[I] = KernelCuts<dim>::nodal_domain(cell, crk.particles().position(I));
+          }
+    return cuts->cut(context.domain.communicator(), found);
+  }
+
+  template <int dim>
+  unsigned int
+  Mechanics<dim>::break_off_isolated()
+  {
+    // A particle the cuts leave seeing too few others for a linear
+    // reproduction breaks off with them (a piece of one particle), until none does.
+    const auto & crk   = dynamic_cast<const CRKBasis<dim> &>(basis());
+    unsigned int added = 0;
+    for (unsigned int more = 1; more > 0; added += more)
+      more = cut_nodal_domains([&](const cell_iterator &cell, unsigned int, const unsigned int I) {
+        // Far from every cut a particle sees all it saw before.
+        return cuts->near(cell->bounding_box()) &&
+               !sees_enough_particles(crk.particles(), *cuts, I, cell_shape(cell).dof_indices);
+      });
+    return added;
   }
 
   template <int dim>
@@ -259,20 +270,44 @@ namespace ember
 
   template <int dim>
   std::unique_ptr<NodalIntegration<dim>>
-  Mechanics<dim>::rebuild_around_cuts()
+  Mechanics<dim>::rebuild_around_cuts(unsigned int *added)
   {
     // The new integration keeps every cell's list of unknowns, so the
     // boundary faces' indices into it and the ghosted vectors stay valid.
-    const auto &crk    = dynamic_cast<const CRKBasis<dim> &>(basis());
-    auto        before = std::move(nodal);
-    nodal              = std::make_unique<NodalIntegration<dim>>(crk,
-                                                    context.discretization.shapes(),
-                                                    context.domain,
-                                                    cells_needing_points,
-                                                    NodalIntegration<dim>::Rule::conforming,
-                                                    nodal_stabilization,
-                                                    cuts.get(),
-                                                    before.get());
+    // The old one stays in place while the new is built: a particle with
+    // points of its nodal domain that too few particles cover past the cuts
+    // (sees_enough_particles looks at the particle only) breaks off, found
+    // by its place in the old one, and the new is built again.
+    const auto &                           crk = dynamic_cast<const CRKBasis<dim> &>(basis());
+    std::unique_ptr<NodalIntegration<dim>> rebuilt;
+    while (!rebuilt)
+      try
+        {
+          rebuilt = std::make_unique<NodalIntegration<dim>>(crk,
+                                                            context.discretization.shapes(),
+                                                            context.domain,
+                                                            cells_needing_points,
+                                                            NodalIntegration<dim>::Rule::conforming,
+                                                            nodal_stabilization,
+                                                            cuts.get(),
+                                                            nodal.get());
+        }
+      catch (const UncoveredParticles &e)
+        {
+          if (added == nullptr) // a checkpoint's cuts are those its run rebuilt with
+            throw;
+          const std::set<unsigned int> uncovered(e.particles.begin(), e.particles.end());
+          const unsigned int           broken = cut_nodal_domains([&](const cell_iterator &, unsigned int, const unsigned int I) {
+            return uncovered.count(I) > 0;
+          });
+          if (broken == 0) // each rebuild must cut more, or it would repeat itself
+            throw RunError(std::string("mechanics: ") + e.what() + ", but none of them could be cut");
+          context.log << "  mechanics: t = " << time_now << " s: " << broken
+                      << " particles whose nodal domains the cuts leave too thinly covered break off" << std::endl;
+          *added += broken + break_off_isolated();
+        }
+    auto before = std::move(nodal);
+    nodal       = std::move(rebuilt);
     index_cell_unknowns();
     if (piece_contact)
       piece_contact->set_pieces(piece_labels().first);
@@ -595,7 +630,10 @@ namespace ember
   template void Mechanics<dim>::cut_failed_particles();                     \
   template void Mechanics<dim>::rebase_stabilization();                     \
   template void Mechanics<dim>::refit_coefficients(const NodalIntegration<dim> &); \
-  template std::unique_ptr<NodalIntegration<dim>> Mechanics<dim>::rebuild_around_cuts(); \
+  template std::unique_ptr<NodalIntegration<dim>> Mechanics<dim>::rebuild_around_cuts(unsigned int *); \
+  template unsigned int Mechanics<dim>::cut_nodal_domains(                  \
+    const std::function<bool(const cell_iterator &, unsigned int, unsigned int)> &); \
+  template unsigned int Mechanics<dim>::break_off_isolated();               \
   template std::array<std::vector<double>, dim> Mechanics<dim>::relevant_velocity() const; \
   template std::vector<dealii::Tensor<2, 3>> Mechanics<dim>::kinematic_gradients(); \
   template void Mechanics<dim>::carry_cut_corrections(const std::vector<dealii::Tensor<2, 3>> &, \

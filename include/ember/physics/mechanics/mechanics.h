@@ -19,6 +19,7 @@
 #include <ember/physics/physics.h>
 
 #include <array>
+#include <functional>
 #include <limits>
 #include <map>
 #include <memory>
@@ -586,12 +587,23 @@ namespace ember
     void
     cut_failed_particles();
     /**
+     * Cut the nodal domains of the particles at the points (cell, point,
+     * particle) that @p chosen picks, on every rank (collective); returns how
+     * many were newly cut over all ranks.
+     */
+    unsigned int
+    cut_nodal_domains(const std::function<bool(const cell_iterator &, unsigned int, unsigned int)> &chosen);
+    /** Cut the particles the cuts leave seeing too few others, until none does; returns how many. */
+    unsigned int
+    break_off_isolated();
+    /**
      * The nodal integration rebuilt with the current cuts, keeping every
      * cell's list of unknowns, the cells' indices and the pieces renewed;
-     * returns the integration it replaced.
+     * returns the integration it replaced. With @p added, particles whose
+     * nodal domains the cuts leave uncovered break off first, counted there.
      */
     std::unique_ptr<NodalIntegration<dim>>
-    rebuild_around_cuts();
+    rebuild_around_cuts(unsigned int *added = nullptr);
     /** The velocity coefficients of the ghosted unknowns (in the order of relevant_indices). */
     std::array<std::vector<double>, dim>
     relevant_velocity() const;
