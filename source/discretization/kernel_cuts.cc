@@ -375,16 +375,17 @@ namespace ember
       return margin == 0 ? p : hole.centroid + growth * (p - hole.centroid);
     };
     // Most segments pass far from most holes: their boxes tell.
+    const dealii::Point<dim> box_lo = grown(hole.lo), box_hi = grown(hole.hi);
     for (unsigned int d = 0; d < dim; ++d)
       {
-        const double lo = grown(hole.lo)[d], hi = grown(hole.hi)[d], slack = 1e-9 * (hi - lo);
-        if (std::max(a[d], b[d]) < lo - slack || std::min(a[d], b[d]) > hi + slack)
+        const double slack = 1e-9 * (box_hi[d] - box_lo[d]);
+        if (std::max(a[d], b[d]) < box_lo[d] - slack || std::min(a[d], b[d]) > box_hi[d] + slack)
           return false;
       }
     // Through a convex piece for a positive length: a segment that only
     // touches it, or ends on its boundary coming from outside, is not blocked.
-    const dealii::Tensor<1, dim> s     = b - a;
-    const double                 scale = margin == 0 ? hole.scale : growth * hole.scale;
+    const dealii::Tensor<1, dim> s      = b - a;
+    const double                 length = s.norm(), scale = growth * hole.scale;
     for (const auto &piece : hole.pieces)
       {
         double t_in = 0, t_out = 1;
@@ -392,7 +393,7 @@ namespace ember
         for (const HalfSpace &side : piece)
           if (!(left = clip<dim>(grown(side.point), side.inward, a, s, scale, t_in, t_out)))
             break;
-        if (left && (t_out - t_in) * s.norm() > 1e-9 * scale)
+        if (left && (t_out - t_in) * length > 1e-9 * scale)
           return true;
       }
     return false;
