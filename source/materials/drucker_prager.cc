@@ -153,4 +153,10 @@ namespace ember
     response.equivalent_plastic_strain = eps_p_new;
     return response;
   }
+
+  dealii::Tensor<2, 3>
+  DruckerPrager::elastic_stress(const dealii::Tensor<2, 3> &F, double, double, const double *state) const
+  {
+    return hencky::elastic_first_piola_kirchhoff(hencky::elastic_trial(F, state, name()), K, G);
+  }
 } // namespace ember

@@ -162,6 +162,22 @@ namespace ember
     return broken;
   }
 
+  dealii::Tensor<2, 3>
+  DuctileFailure::elastic_stress(const dealii::Tensor<2, 3> &F,
+                                 const double                time_step,
+                                 const double                temperature,
+                                 const double *              state) const
+  {
+    const dealii::Tensor<2, 3> P = intact->elastic_stress(F, time_step, temperature, state);
+    if (!(state[offset() + failed_flag] > 0))
+      return P;
+    // A failed point keeps only the intact model's pressure, in compression.
+    const double               J        = dealii::determinant(F);
+    const dealii::Tensor<2, 3> F_inv_T  = dealii::transpose(dealii::invert(F));
+    const double               pressure = std::max(-dealii::trace(P * dealii::transpose(F)) / (3 * J), 0.0);
+    return -pressure * J * F_inv_T;
+  }
+
   MaterialResponse
   DuctileFailure::failed_response(const dealii::Tensor<2, 3> &F,
                                   const MaterialResponse &    intact_response,

@@ -52,6 +52,16 @@ namespace ember
       return tau;
     }
 
+    dealii::Tensor<2, 3>
+    elastic_first_piola_kirchhoff(const ElasticTrial &trial, const double K, const double G)
+    {
+      const std::array<double, 3> tau_principal = principal_kirchhoff_stress(trial.log_strain, K, G);
+      dealii::Tensor<2, 3>        tau;
+      for (unsigned int i = 0; i < 3; ++i)
+        tau += tau_principal[i] * dealii::outer_product(trial.direction[i], trial.direction[i]);
+      return tau * dealii::transpose(dealii::invert(trial.F));
+    }
+
     MaterialResponse
     finish_increment(const ElasticTrial &         trial,
                      const std::array<double, 3> &eps,

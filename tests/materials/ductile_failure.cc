@@ -7,7 +7,8 @@
 //  - the failure strain at eta = -1/3, 0, 1/3, with the rate and temperature
 //    factors, and the equivalent plastic strain criterion with hardening;
 //  - a failed point in tension carries nothing, in compression the intact
-//    model's pressure alone;
+//    model's pressure alone, and its elastic_stress (the stable-step probe's)
+//    agrees;
 //  - the energy account: stored + dissipated = the work done on the point;
 //  - objectivity; a model without plastic strain is refused;
 //  - Mott's scatter: the median, the weakest link (a piece of twice the
@@ -153,6 +154,9 @@ namespace
       model->update(stretch_at_volume(1, 0.1)(k / 100.0), 1e-6, 293, state.data());
     check(model->failed(state.data()), "failed after eps_p = 0.1 > 0.05");
     check(state[model->damage_index()] == 1, "damage is 1");
+    // The stable-step probe's elastic_stress answers as the failed point does.
+    check(model->elastic_stress(diagonal(1.3, 0.99, 0.98), 1e-6, 293, state.data()).norm() == 0,
+          "elastic_stress: in tension zero too");
     const MaterialResponse pulled = model->update(diagonal(1.3, 0.99, 0.98), 1e-6, 293, state.data());
     check(pulled.first_piola_kirchhoff.norm() == 0, "in tension the stress is zero");
     const Tensor<2, 3>     squeezed_F = diagonal(0.9, 0.97, 1.02);
@@ -165,6 +169,10 @@ namespace
       deviator[i][i] -= dealii::trace(squeezed.cauchy) / 3;
     check_error(deviator.norm() / pressure, 1e-14, "in compression no shear stress");
     check_error(std::abs(-dealii::trace(squeezed.cauchy) / 3 - pressure) / pressure, 1e-12, "in compression the pressure is -K ln J / J");
+    check_error((model->elastic_stress(squeezed_F, 1e-6, 293, state.data()) - squeezed.first_piola_kirchhoff).norm() /
+                  squeezed.first_piola_kirchhoff.norm(),
+                1e-12,
+                "elastic_stress: in compression the same pressure alone");
   }
 
   void

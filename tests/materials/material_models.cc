@@ -1,6 +1,7 @@
 // Neo-Hookean stresses against closed forms, P = dW/dF by finite differences,
 // objectivity, the wave-speed bound against the acoustic tensor; inverted
-// deformation rejected by every model (ViscoSCRAM too); the factory builds each model and
+// deformation rejected by every model (ViscoSCRAM too); elastic_stress (the
+// stable-step probe) on every model; the factory builds each model and
 // names the parameter at fault for bad input; the material-point driver.
 
 #include <deal.II/base/symmetric_tensor.h>
@@ -239,6 +240,70 @@ namespace
       }
   }
 
+  /** |A - B| / |B|, or |A| if B vanishes. */
+  double
+  relative_difference(const Tensor<2, 3> &A, const Tensor<2, 3> &B)
+  {
+    return (A - B).norm() / (B.norm() > 0 ? B.norm() : 1.0);
+  }
+
+  /**
+   * MaterialModel::elastic_stress, the stable-step probe's stress, on every
+   * model, at a point sheared to gamma = 0.3 (well past yield for J2 and
+   * Drucker-Prager): at the committed F it is the stress update() gave; it
+   * leaves the history alone; further shear meets the elastic tangent, over
+   * twice the return's (here G against almost 0 for perfectly plastic J2,
+   * 3 times the return's for Drucker-Prager), and shear back meets the same
+   * tangent as update() (unloading is elastic).
+   */
+  void
+  elastic_stress_checks()
+  {
+    std::printf("== elastic_stress (the stable-step probe)\n");
+    const NeoHookean    neo_hookean(rho0, elastic);
+    const J2Plasticity  j2(rho0, elastic, IsotropicHardening::linear(1e8, 0));
+    const DruckerPrager drucker_prager(rho0, elastic, DruckerPrager::cone_from_angles(DruckerPrager::ConeFit::outer, 0.5, 0.2), 1e7, 0, 0);
+    ViscoScramParameters pbx;
+    pbx.shear_moduli     = {350e6, 173.9e6};
+    pbx.relaxation_rates = {0, 7.32e3};
+    const ViscoScram viscoscram(rho0, pbx);
+    for (const MaterialModel *model : std::vector<const MaterialModel *>{&neo_hookean, &j2, &drucker_prager, &viscoscram})
+      {
+        const bool          returns = model == &j2 || model == &drucker_prager;
+        std::vector<double> state(model->n_state_variables());
+        model->initialize_state(state.data());
+        const auto sheared = [](const double gamma) {
+          return Tensor<2, 3>(identity() + gamma * dealii::outer_product(Tensor<1, 3>({1, 0, 0}), Tensor<1, 3>({0, 1, 0})));
+        };
+        const double gamma = 0.3;
+        Tensor<2, 3> F, P;
+        for (unsigned int n = 1; n <= 100; ++n)
+          {
+            F = sheared(gamma * n / 100);
+            P = model->update(F, 1e-6, 293, state.data()).first_piola_kirchhoff;
+          }
+        const std::vector<double> committed = state;
+        const std::string         name      = model->name();
+        check_error(relative_difference(model->elastic_stress(F, 0, 293, state.data()), P), 1e-12,
+                    name + ": elastic_stress at the committed F is update()'s stress");
+        const auto tangent = [&](const double d_gamma, const bool elastic) {
+          const Tensor<2, 3> F_next = sheared(gamma + d_gamma);
+          std::vector<double> copy  = committed;
+          const Tensor<2, 3>  P_next = elastic ? model->elastic_stress(F_next, 0, 293, committed.data()) :
+                                                model->update(F_next, 0, 293, copy.data()).first_piola_kirchhoff;
+          return (P_next[0][1] - P[0][1]) / d_gamma;
+        };
+        check(state == committed, name + ": elastic_stress leaves the history alone");
+        const double elastic_tangent = tangent(1e-6, true), return_tangent = tangent(1e-6, false);
+        check(returns ? elastic_tangent > 2 * std::abs(return_tangent) :
+                        std::abs(elastic_tangent / return_tangent - 1) < 1e-6,
+              name + (returns ? ": further loading meets a tangent over twice the return's" :
+                                ": further loading meets update()'s own tangent"));
+        check_error(std::abs(tangent(-1e-6, true) / tangent(-1e-6, false) - 1), 1e-6,
+                    name + ": unloading meets update()'s tangent");
+      }
+  }
+
   /** The mechanical model of a scene holding @p lines in its Material section, or the InputError's message. */
   std::string
   build(const std::string &lines, std::unique_ptr<MaterialModel> *model = nullptr)
@@ -363,6 +428,7 @@ main()
   neo_hookean_checks();
   hencky_wave_speed_checks();
   inverted_deformation_checks();
+  elastic_stress_checks();
   factory_checks();
   driver_checks();
   std::printf("%s\n", failures == 0 ? "all checks hold" : "SOME CHECKS FAILED");

@@ -54,6 +54,10 @@ namespace ember
     std::array<double, 3>
     principal_kirchhoff_stress(const std::array<double, 3> &elastic_log_strain, double bulk_modulus, double shear_modulus);
 
+    /** P of the elastic predictor itself (no return): MaterialModel::elastic_stress of the Hencky models. */
+    dealii::Tensor<2, 3>
+    elastic_first_piola_kirchhoff(const ElasticTrial &trial, double bulk_modulus, double shear_modulus);
+
     /**
      * Close an increment once the return map has found the principal elastic
      * log strains at its end: store C_p^-1 = F^-1 b_e F^-T, and return P,

@@ -40,6 +40,8 @@ namespace ember
     initialize_state(double *state) const override;
     MaterialResponse
     update(const dealii::Tensor<2, 3> &F, double time_step, double temperature, double *state) const override;
+    dealii::Tensor<2, 3>
+    elastic_stress(const dealii::Tensor<2, 3> &F, double time_step, double temperature, const double *state) const override;
     int
     plastic_strain_index() const override;
 

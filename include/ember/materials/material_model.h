@@ -90,6 +90,19 @@ namespace ember
     virtual MaterialResponse
     update(const dealii::Tensor<2, 3> &F, double time_step, double temperature, double *state) const = 0;
 
+    /**
+     * The first Piola-Kirchhoff stress at @p F were the increment from the
+     * history @p state elastic: no plastic flow, no damage growth, @p state
+     * left as it is. The explicit solver's stable-step probe differentiates
+     * it, because the elastic tangent is the stiffest one: the return map's
+     * algorithmic tangent softens as a point yields, and an estimate from it
+     * would lengthen the sub-step past what the elastic waves allow once the
+     * point unloads. Models with a return map override it; the default is
+     * update() on a copy of the state.
+     */
+    virtual dealii::Tensor<2, 3>
+    elastic_stress(const dealii::Tensor<2, 3> &F, double time_step, double temperature, const double *state) const;
+
     /** Index of the equivalent plastic strain in the state, or -1 (elastic models). */
     virtual int
     plastic_strain_index() const

@@ -37,7 +37,7 @@ namespace ember
   auto
   Mechanics<dim>::running_numbers(Self &self)
   {
-    return std::array<decltype(&self.time_now), 14>{{&self.time_now,
+    return std::array<decltype(&self.time_now), 16>{{&self.time_now,
                                                      &self.stable_step,
                                                      &self.smallest_step,
                                                      &self.initial_stable_step,
@@ -50,7 +50,9 @@ namespace ember
                                                      &self.energy.dissipated,
                                                      &self.energy.external_work,
                                                      &self.step_calibration,
-                                                     &self.last_spacing_bound}};
+                                                     &self.last_spacing_bound,
+                                                     &self.estimated_spacing_bound,
+                                                     &self.last_wave_bound}};
   }
 
   template <int dim>

@@ -60,10 +60,7 @@ namespace ember
             add_to_region_sums(s);
           limit_stable_step(data, s, totals);
           add_bulk_viscosity(cell, dt, s, totals);
-          if (cuts)
-            // The material's P is dW/d(F K); the force needs dW/dF = P K^T.
-            for (unsigned int q = 0; q < s.P.size(); ++q)
-              s.P[q] = s.P[q] * dealii::transpose(correction(cell, q));
+          correct_stresses_for_cuts(cell, s);
           add_internal_force(cell, data, s);
           if (nodal_stabilization)
             {
@@ -171,6 +168,15 @@ namespace ember
       for (unsigned int j = 0; j < 3; ++j)
         K[i][j] = stored[3 * i + j];
     return K;
+  }
+
+  template <int dim>
+  void
+  Mechanics<dim>::correct_stresses_for_cuts(const cell_iterator &cell, CellState &s) const
+  {
+    if (cuts)
+      for (unsigned int q = 0; q < s.P.size(); ++q)
+        s.P[q] = s.P[q] * dealii::transpose(correction(cell, q));
   }
 
   template <int dim>
@@ -283,6 +289,7 @@ namespace ember
       {
         const double stretch   = smallest_principal_stretch<dim>(s.F[q]);
         const double step_here = s.h * stretch / s.point_wave_speed[q];
+        totals.wave_step       = std::min(totals.wave_step, step_here);
         if (step_here < totals.step)
           {
             totals.step       = step_here;
@@ -780,6 +787,7 @@ namespace ember
     max_contact_penetration = std::max(max_contact_penetration, dealii::Utilities::MPI::max(totals.penetration, comm));
     const double smallest = dealii::Utilities::MPI::min(totals.step, comm);
     last_spacing_bound    = smallest;
+    last_wave_bound       = dealii::Utilities::MPI::min(totals.wave_step, comm);
     stable_step           = sub_step_from(smallest);
     if (minimum_step_fraction > 0 && initial_stable_step > 0 && stable_step < minimum_step_fraction * initial_stable_step)
       {
@@ -808,6 +816,7 @@ namespace ember
   template void Mechanics<dim>::free_particle_point(MechanicsPoint &, CellState &, unsigned int, ForceTotals &) const; \
   template void Mechanics<dim>::uncorrected_kinematics(const cell_iterator &, const ShapeData<dim> &, CellState &) const; \
   template dealii::Tensor<2, 3> Mechanics<dim>::correction(const cell_iterator &, unsigned int) const; \
+  template void Mechanics<dim>::correct_stresses_for_cuts(const cell_iterator &, CellState &) const; \
   template void Mechanics<dim>::add_bulk_viscosity_of(const cell_iterator &, unsigned int, unsigned int, double, \
                                                       CellState &, ForceTotals &);                               \
   template void Mechanics<dim>::limit_stable_step(const ShapeData<dim> &, CellState &, ForceTotals &) const; \

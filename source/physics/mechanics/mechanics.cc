@@ -47,6 +47,15 @@ namespace ember
                         "(material, F-bar, hourglass, penalties, contact) at the start; between "
                         "estimates it follows the spacing bound. The sub-step is the CFL safety "
                         "factor times the critical sub-step.");
+      prm.declare_entry("Eigenvalue refresh fraction",
+                        "0.5",
+                        Double(0, 1),
+                        "With Stable step estimate = eigenvalue: estimate again once the spacing "
+                        "bound has fallen below this fraction of its value at the last estimate "
+                        "(at large strain the bound's one-point length grows far more pessimistic "
+                        "than the spectrum, and an estimate lets the step recover); 0: never on "
+                        "that account. Either this or Eigenvalue refresh interval may call for an "
+                        "estimate.");
       prm.declare_entry("Eigenvalue refresh interval",
                         "0",
                         Integer(0),
@@ -304,6 +313,7 @@ namespace ember
                  "explicit steps then grow without bound");
     eigenvalue_step       = scene.get("Mechanics/Stable step estimate") == "eigenvalue";
     eigenvalue_refresh_interval = static_cast<unsigned int>(scene.get_integer("Mechanics/Eigenvalue refresh interval"));
+    eigenvalue_refresh_fraction = scene.get_double("Mechanics/Eigenvalue refresh fraction");
     hourglass_stiffness   = scene.get_positive_double("Mechanics/Hourglass stiffness");
     viscosity_quadratic   = scene.get_nonnegative_double("Mechanics/Bulk viscosity quadratic");
     viscosity_linear      = scene.get_nonnegative_double("Mechanics/Bulk viscosity linear");
@@ -851,7 +861,7 @@ namespace ember
     step_calibration    = 0;
     compute_forces(start_time, 0.0);
     if (eigenvalue_step)
-      calibrate_stable_step(last_spacing_bound);
+      calibrate_stable_step();
     initial_stable_step  = stable_step;
     energy.kinetic       = kinetic_energy();
     energy.initial_total = energy.kinetic + energy.stored;
@@ -1010,8 +1020,8 @@ namespace ember
     while (end - time_now > 1e-12 * time_step)
       {
         const double       remaining = end - time_now;
-        if (eigenvalue_step && eigenvalue_refresh_interval > 0 && substeps_since_estimate >= eigenvalue_refresh_interval)
-          calibrate_stable_step(last_spacing_bound);
+        if (eigenvalue_refresh_due())
+          calibrate_stable_step();
         const unsigned int n         = static_cast<unsigned int>(std::ceil(remaining / stable_step - 1e-9));
         substep(remaining / std::max(n, 1u));
         if (cuts && ++substeps_since_separation >= separation_interval)

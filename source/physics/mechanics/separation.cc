@@ -135,7 +135,7 @@ namespace ember
       rebase_stabilization();
     // The cut supports change the highest frequency: the stable step is re-estimated.
     if (eigenvalue_step)
-      calibrate_stable_step(last_spacing_bound);
+      calibrate_stable_step();
     ++n_kernel_cuts;
     context.log << "  mechanics: t = " << time_now << " s: " << added << " particles failed or broke off, kernels cut ("
                 << cuts->n_cut_particles() << " in all)" << std::endl;

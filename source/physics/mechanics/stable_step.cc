@@ -79,22 +79,19 @@ namespace ember
   void
   Mechanics<dim>::probe_material(const cell_iterator &cell, const ShapeData<dim> &data, CellState &s) const
   {
-    // The material answers on a copy of each point's history: a probe must
-    // leave no trace.
+    // The material answers elastically and leaves the points' histories
+    // alone: a probe must leave no trace, and the elastic tangent is the
+    // stiffest the point can show (MaterialModel::elastic_stress).
     const MaterialModel &model = material(cell);
-    std::vector<double>  history(model.n_state_variables());
     s.P.resize(data.n_points());
     s.plastic_increment.clear(); // a probe sees the elastic stabilization
     for (unsigned int q = 0; q < data.n_points(); ++q)
-      {
-        const double *state = material_state.at(cell, q);
-        std::copy(state, state + history.size(), history.begin());
-        s.P[q] = model.update(s.F_material[q], stable_step, points.at(cell, q).temperature, history.data())
-                   .first_piola_kirchhoff;
-      }
+      s.P[q] = model.elastic_stress(
+        s.F_material[q], stable_step, points.at(cell, q).temperature, material_state.at(cell, q));
     if (use_mean_dilatation)
       MeanDilatation::effective_stresses(
         s.F, s.F_material, s.W, geometry == MechanicsGeometry::plane_strain ? 2 : 3, s.P);
+    correct_stresses_for_cuts(cell, s);
   }
 
   template <int dim>
@@ -153,11 +150,16 @@ namespace ember
 
   template <int dim>
   void
-  Mechanics<dim>::apply_scaled_stiffness(std::array<std::vector<double>, dim> &y, const double h)
+  Mechanics<dim>::apply_scaled_stiffness(std::array<std::vector<double>, dim> &      y,
+                                         const std::array<std::vector<double>, dim> &force_here,
+                                         const double                                h)
   {
-    // y <- M^-1/2 K M^-1/2 y, K y = -(f(u + eps x) - f(u - eps x)) / (2 eps):
-    // the perturbation is a strain of about 1e-7 of the smallest cell @p h,
-    // far inside any yield surface's elastic range yet far above round-off.
+    // y <- M^-1/2 K M^-1/2 y, K x = -(f(u + eps x) - f(u)) / eps: the
+    // perturbation is a strain of about 1e-7 of the smallest cell @p h, far
+    // above round-off, and the probe's force is smooth in it (an elastic
+    // tangent, every contact face engaged), so the one-sided difference's
+    // O(eps) error is some 1e-7 of K x: one probe an iteration, not the
+    // central difference's two.
     std::array<std::vector<double>, dim> x = y;
     double                               largest = 0;
     for (unsigned int c = 0; c < dim; ++c)
@@ -170,20 +172,17 @@ namespace ember
     const double eps = 1e-7 * h / largest;
 
     const std::array<std::vector<double>, dim> u_start = u;
-    std::array<std::vector<double>, dim>       plus, minus;
-    for (const double sign : {1.0, -1.0})
-      {
-        for (unsigned int c = 0; c < dim; ++c)
-          for (unsigned int k = 0; k < owned_indices.size(); ++k)
-            u[c][k] = u_start[c][k] + sign * eps * x[c][k];
-        communicate_displacement();
-        probe_forces(sign > 0 ? plus : minus);
-      }
+    std::array<std::vector<double>, dim>       perturbed;
+    for (unsigned int c = 0; c < dim; ++c)
+      for (unsigned int k = 0; k < owned_indices.size(); ++k)
+        u[c][k] = u_start[c][k] + eps * x[c][k];
+    communicate_displacement();
+    probe_forces(perturbed);
     u = u_start;
     communicate_displacement();
     for (unsigned int c = 0; c < dim; ++c)
       for (unsigned int k = 0; k < owned_indices.size(); ++k)
-        y[c][k] = -(plus[c][k] - minus[c][k]) / (2 * eps) / std::sqrt(lumped_mass[k]);
+        y[c][k] = -(perturbed[c][k] - force_here[c][k]) / eps / std::sqrt(lumped_mass[k]);
     // Held unknowns do not move: they are outside the operator.
     for (const HeldUnknown &h_unknown : held)
       y[h_unknown.component][h_unknown.k] = 0;
@@ -234,12 +233,15 @@ namespace ember
     // iterations, and stays below it. It stops once the residual bound of its
     // Ritz pair, beta_j |s_j|, is below the tolerance; the estimate used is
     // the Ritz value plus that bound.
+    std::array<std::vector<double>, dim> force_here;
+    communicate_displacement();
+    probe_forces(force_here);
     std::vector<double> alpha, beta;
     double              omega_squared = 0;
     for (eigenvalue_iterations = 0; eigenvalue_iterations < max_eigenvalue_iterations;)
       {
         std::array<std::vector<double>, dim> w = q;
-        apply_scaled_stiffness(w, smallest_cell);
+        apply_scaled_stiffness(w, force_here, smallest_cell);
         ++eigenvalue_iterations;
         alpha.push_back(dot(w, q));
         for (unsigned int c = 0; c < dim; ++c)
@@ -265,14 +267,25 @@ namespace ember
 
   template <int dim>
   void
-  Mechanics<dim>::calibrate_stable_step(const double spacing_bound)
+  Mechanics<dim>::calibrate_stable_step()
   {
-    // The critical step 2 / omega_max against the spacing bound min(length /
-    // wave speed) at the same state: the ratio is what the discretization
-    // (basis, penalties) makes of the bound. Between estimates the bound
-    // follows the deformation and the wave speeds; the ratio only ever falls,
-    // so an estimate at a softened (yielding) state cannot lengthen the step.
-    const double omega = largest_frequency();
+    // The critical step 2 / omega_max against the spacing bound's wave part,
+    // min(length / wave speed), at the same state: the ratio is what the
+    // discretization (basis, penalties) makes of the bound, which follows the
+    // deformation and the wave speeds between estimates. Each estimate
+    // replaces the ratio, up or down: the probe's tangent is elastic, the
+    // stiffest a yielding point can show, so a later estimate is as safe as
+    // the first, and at large strain the one-point bound grows far more
+    // pessimistic than the spectrum (one crushed point among the many a
+    // kernel reaches). The wave part alone, because the estimate has no bulk
+    // viscosity in it: the viscous limit l / (Q + sqrt(Q^2 + c^2)), the
+    // damped oscillator's shorter critical step, must stay on top of the
+    // calibrated step, not be calibrated away by a refresh made while it
+    // governs.
+    const double spacing_bound = last_spacing_bound;
+    const double omega         = largest_frequency();
+    estimated_spacing_bound    = spacing_bound;
+    substeps_since_estimate    = 0; // (with no stiffness left too: the refresh waits its interval again)
     if (omega == 0)
       {
         // A body broken down to free particles has no stiffness to limit the
@@ -284,23 +297,34 @@ namespace ember
         stable_step      = sub_step_from(spacing_bound);
         return;
       }
-    const double ratio = 2.0 / omega / spacing_bound;
+    const double ratio = 2.0 / omega / last_wave_bound;
     context.log << "  mechanics: omega_max = " << omega << " 1/s after " << eigenvalue_iterations
                 << " Lanczos iterations at t = " << time_now << " s: critical sub-step " << 2.0 / omega << " s, "
                 << ratio << " times the spacing bound" << std::endl;
-    step_calibration   = step_calibration > 0 ? std::min(step_calibration, ratio) : ratio;
+    step_calibration = ratio;
     ++n_eigenvalue_estimates;
-    substeps_since_estimate = 0;
-    stable_step             = sub_step_from(spacing_bound);
+    stable_step = sub_step_from(spacing_bound);
+  }
+
+  template <int dim>
+  bool
+  Mechanics<dim>::eigenvalue_refresh_due() const
+  {
+    if (!eigenvalue_step || step_calibration == 0)
+      return false;
+    return (eigenvalue_refresh_interval > 0 && substeps_since_estimate >= eigenvalue_refresh_interval) ||
+           (eigenvalue_refresh_fraction > 0 && last_spacing_bound < eigenvalue_refresh_fraction * estimated_spacing_bound);
   }
 
 #define EMBER_INSTANTIATE(dim)                                                                            \
   template void   Mechanics<dim>::probe_material(const cell_iterator &, const ShapeData<dim> &, CellState &) \
     const;                                                                                                \
   template void   Mechanics<dim>::probe_forces(std::array<std::vector<double>, dim> &);                   \
-  template void   Mechanics<dim>::apply_scaled_stiffness(std::array<std::vector<double>, dim> &, double); \
+  template void   Mechanics<dim>::apply_scaled_stiffness(                                                  \
+    std::array<std::vector<double>, dim> &, const std::array<std::vector<double>, dim> &, double);        \
   template double Mechanics<dim>::largest_frequency();                                                    \
-  template void   Mechanics<dim>::calibrate_stable_step(double);
+  template void   Mechanics<dim>::calibrate_stable_step();                                          \
+  template bool   Mechanics<dim>::eigenvalue_refresh_due() const;
   EMBER_INSTANTIATE(2)
   EMBER_INSTANTIATE(3)
 #undef EMBER_INSTANTIATE

@@ -166,7 +166,10 @@ namespace ember
     struct ForceTotals
     {
       double             stored = 0, dissipated = 0, plastic = 0, penetration = 0;
+      /** The spacing bound: min over the points of length / wave speed, and of the viscous limit. */
       double             step = std::numeric_limits<double>::max();
+      /** Its wave part alone (length / wave speed), which the eigenvalue estimate calibrates. */
+      double             wave_step = std::numeric_limits<double>::max();
       dealii::Point<dim> step_place;
       std::string        failure;
     };
@@ -225,12 +228,18 @@ namespace ember
     /** Whether the sub-step comes from an estimate of the largest eigenvalue (else the spacing bound alone). */
     bool         eigenvalue_step = false;
     unsigned int eigenvalue_refresh_interval = 0;
+    /** Estimate again once the spacing bound falls below this fraction of estimated_spacing_bound (0: never on that account). */
+    double eigenvalue_refresh_fraction = 0;
     /** Lanczos iterations: at most this many, until the Ritz residual bound is below the tolerance. */
     static constexpr unsigned int max_eigenvalue_iterations = 50;
     static constexpr double       eigenvalue_tolerance      = 1e-3;
     /** The critical step 2 / omega_max over the spacing bound, from the estimates (0: none yet). */
     double        step_calibration        = 0;
     double        last_spacing_bound      = 0;
+    /** The wave part of last_spacing_bound (no viscous limit). */
+    double        last_wave_bound         = 0;
+    /** The spacing bound at the last estimate. */
+    double        estimated_spacing_bound = 0;
     unsigned int  eigenvalue_iterations   = 0;
     unsigned long n_eigenvalue_estimates  = 0;
     unsigned long substeps_since_estimate = 0;
@@ -442,6 +451,9 @@ namespace ember
     /** The reference correction K of point @p q of @p cell (cut kernels). */
     dealii::Tensor<2, 3>
     correction(const cell_iterator &cell, unsigned int q) const;
+    /** With cut kernels, the material's P = dW/d(F K) becomes the force's dW/dF = P K^T at each point of @p s. */
+    void
+    correct_stresses_for_cuts(const cell_iterator &cell, CellState &s) const;
     /** The cell's displacement, F at its points and the F the material sees; false on a fold. */
     bool
     cell_kinematics(const cell_iterator &cell, const ShapeData<dim> &data, CellState &s, ForceTotals &totals) const;
@@ -502,15 +514,24 @@ namespace ember
     /** The force (internal and boundary) at the current displacement, nothing committed. */
     void
     probe_forces(std::array<std::vector<double>, dim> &force);
-    /** y <- M^-1/2 K M^-1/2 y with K the current stiffness, by central differences of probe forces (@p h the smallest cell). */
+    /**
+     * y <- M^-1/2 K M^-1/2 y with K the current stiffness, by a forward
+     * difference of probe forces from @p force_here, the probe's force at the
+     * current displacement (@p h the smallest cell).
+     */
     void
-    apply_scaled_stiffness(std::array<std::vector<double>, dim> &y, double h);
+    apply_scaled_stiffness(std::array<std::vector<double>, dim> &      y,
+                           const std::array<std::vector<double>, dim> &force_here,
+                           double                                      h);
     /** omega_max = sqrt(largest eigenvalue of M^-1 K) by Lanczos iterations. */
     double
     largest_frequency();
-    /** Sets step_calibration, and stable_step, from a new estimate at the state whose spacing bound is @p spacing_bound. */
+    /** Whether a refresh is due: by the sub-steps since the estimate, or by how far the spacing bound has fallen since. */
+    bool
+    eigenvalue_refresh_due() const;
+    /** Sets step_calibration, and stable_step, from a new estimate at the state of the last force evaluation. */
     void
-    calibrate_stable_step(double spacing_bound);
+    calibrate_stable_step();
     /** The sub-step from the spacing bound: calibrated by the eigenvalue estimate, or the penalty-shrunk bound. */
     double
     sub_step_from(double spacing_bound) const;
