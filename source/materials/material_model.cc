@@ -1,6 +1,5 @@
 #include <ember/materials/material_model.h>
 
-#include <algorithm>
 #include <vector>
 
 namespace ember

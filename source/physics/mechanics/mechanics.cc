@@ -60,8 +60,8 @@ namespace ember
                         "0",
                         Integer(0),
                         "With Stable step estimate = eigenvalue: estimate again every this many "
-                        "sub-steps as the body deforms (an estimate costs about 2 force "
-                        "evaluations an iteration, at most 50 iterations); 0: only at the start.");
+                        "sub-steps as the body deforms (an estimate costs a force evaluation an "
+                        "iteration, at most 50 iterations); 0: never on that account.");
     }
 
     /** How failed particles cut the kernels, and how the pieces meet. */

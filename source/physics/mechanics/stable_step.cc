@@ -312,8 +312,10 @@ namespace ember
   {
     if (!eigenvalue_step || step_calibration == 0)
       return false;
-    return (eigenvalue_refresh_interval > 0 && substeps_since_estimate >= eigenvalue_refresh_interval) ||
-           (eigenvalue_refresh_fraction > 0 && last_spacing_bound < eigenvalue_refresh_fraction * estimated_spacing_bound);
+    const bool by_count = eigenvalue_refresh_interval > 0 && substeps_since_estimate >= eigenvalue_refresh_interval;
+    const bool by_fall =
+      eigenvalue_refresh_fraction > 0 && last_spacing_bound < eigenvalue_refresh_fraction * estimated_spacing_bound;
+    return by_count || by_fall;
   }
 
 #define EMBER_INSTANTIATE(dim)                                                                            \
