@@ -9,6 +9,8 @@
 
 #include <ember/base/input_error.h>
 #include <ember/base/site_hash.h>
+#include <ember/discretization/kernel_cuts.h>
+#include <ember/discretization/nodal_integration.h>
 #include <ember/geometry/domain.h>
 #include <ember/physics/mechanics/mechanics.h>
 
@@ -86,8 +88,13 @@ namespace ember
     s.P.resize(data.n_points());
     s.plastic_increment.clear(); // a probe sees the elastic stabilization
     for (unsigned int q = 0; q < data.n_points(); ++q)
-      s.P[q] = model.elastic_stress(
-        s.F_material[q], stable_step, points.at(cell, q).temperature, material_state.at(cell, q));
+      // A cut particle's point reaches no unknown and carries no stress, as
+      // in the force loop; its F is not the material's (it may even be
+      // inverted), so it is not asked.
+      s.P[q] = cuts && cuts->contains(nodal->particle(cell, q)) ?
+                 dealii::Tensor<2, 3>() :
+                 model.elastic_stress(
+                   s.F_material[q], stable_step, points.at(cell, q).temperature, material_state.at(cell, q));
     if (use_mean_dilatation)
       MeanDilatation::effective_stresses(
         s.F, s.F_material, s.W, geometry == MechanicsGeometry::plane_strain ? 2 : 3, s.P);
