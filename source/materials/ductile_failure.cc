@@ -32,6 +32,20 @@ namespace ember
       n_failure_state
     };
 
+    /** The pressure of Cauchy stress @p sigma where it compresses, else 0: all a failed point keeps. */
+    double
+    compressive_pressure(const dealii::Tensor<2, 3> &sigma)
+    {
+      return std::max(-dealii::trace(sigma) / 3, 0.0);
+    }
+
+    /** P = -p J F^-T, the first Piola-Kirchhoff stress of sigma = -p I. */
+    dealii::Tensor<2, 3>
+    hydrostatic_first_piola_kirchhoff(const dealii::Tensor<2, 3> &F, const double pressure)
+    {
+      return -pressure * dealii::determinant(F) * dealii::transpose(dealii::invert(F));
+    }
+
     /** sigma_m / sigma_eq of @p sigma (0 where it has no deviator). */
     double
     triaxiality(const dealii::Tensor<2, 3> &sigma)
@@ -154,7 +168,7 @@ namespace ember
     failure[damage]      = 1;
     failure[failed_flag] = 1;
     failure[last_J]      = dealii::determinant(F);
-    failure[last_pressure] = std::max(-dealii::trace(response.cauchy) / 3, 0.0);
+    failure[last_pressure] = compressive_pressure(response.cauchy);
     failure[failed_stored_energy] = 0;
     const double released = response.stored_energy + response.dissipated_energy;
     MaterialResponse broken = failed_response(F, response, failure);
@@ -172,10 +186,8 @@ namespace ember
     if (!(state[offset() + failed_flag] > 0))
       return P;
     // A failed point keeps only the intact model's pressure, in compression.
-    const double               J        = dealii::determinant(F);
-    const dealii::Tensor<2, 3> F_inv_T  = dealii::transpose(dealii::invert(F));
-    const double               pressure = std::max(-dealii::trace(P * dealii::transpose(F)) / (3 * J), 0.0);
-    return -pressure * J * F_inv_T;
+    const dealii::Tensor<2, 3> cauchy = P * dealii::transpose(F) / dealii::determinant(F);
+    return hydrostatic_first_piola_kirchhoff(F, compressive_pressure(cauchy));
   }
 
   MaterialResponse
@@ -184,7 +196,7 @@ namespace ember
                                   double *                    failure) const
   {
     const double J        = dealii::determinant(F);
-    const double pressure = std::max(-dealii::trace(intact_response.cauchy) / 3, 0.0);
+    const double pressure = compressive_pressure(intact_response.cauchy);
     // The work of sigma = -p I is P : dF = -p dJ; the trapezoidal rule over the increment.
     failure[failed_stored_energy] -= 0.5 * (pressure + failure[last_pressure]) * (J - failure[last_J]);
     failure[last_J]        = J;
@@ -194,7 +206,7 @@ namespace ember
     response.cauchy = dealii::Tensor<2, 3>();
     for (unsigned int i = 0; i < 3; ++i)
       response.cauchy[i][i] = -pressure;
-    response.first_piola_kirchhoff     = -pressure * J * dealii::transpose(dealii::invert(F));
+    response.first_piola_kirchhoff     = hydrostatic_first_piola_kirchhoff(F, pressure);
     response.stored_energy             = failure[failed_stored_energy];
     response.dissipated_energy         = 0;
     response.wave_speed                = intact_response.wave_speed;

@@ -212,18 +212,37 @@ namespace
       }
   }
 
+  /** One of each mechanical model (ViscoSCRAM with two Maxwell elements), for the checks every model must pass. */
+  struct EveryModel
+  {
+    const NeoHookean    neo_hookean{rho0, elastic};
+    const J2Plasticity  j2{rho0, elastic, IsotropicHardening::linear(1e8, 0)};
+    const DruckerPrager drucker_prager{
+      rho0, elastic, DruckerPrager::cone_from_angles(DruckerPrager::ConeFit::outer, 0.5, 0.2), 1e7, 0, 0};
+    const ViscoScram viscoscram{rho0, two_element_pbx()};
+
+    static ViscoScramParameters
+    two_element_pbx()
+    {
+      ViscoScramParameters pbx;
+      pbx.shear_moduli     = {350e6, 173.9e6};
+      pbx.relaxation_rates = {0, 7.32e3};
+      return pbx;
+    }
+
+    std::vector<const MaterialModel *>
+    all() const
+    {
+      return {&neo_hookean, &j2, &drucker_prager, &viscoscram};
+    }
+  };
+
   void
   inverted_deformation_checks()
   {
     std::printf("== det F <= 0\n");
-    const NeoHookean    neo_hookean(rho0, elastic);
-    const J2Plasticity  j2(rho0, elastic, IsotropicHardening::linear(1e8, 0));
-    const DruckerPrager drucker_prager(rho0, elastic, DruckerPrager::cone_from_angles(DruckerPrager::ConeFit::outer, 0.5, 0.2), 1e7, 0, 0);
-    ViscoScramParameters pbx;
-    pbx.shear_moduli     = {350e6, 173.9e6};
-    pbx.relaxation_rates = {0, 7.32e3};
-    const ViscoScram viscoscram(rho0, pbx);
-    for (const MaterialModel *model : std::vector<const MaterialModel *>{&neo_hookean, &j2, &drucker_prager, &viscoscram})
+    const EveryModel models;
+    for (const MaterialModel *model : models.all())
       {
         std::vector<double> state(model->n_state_variables());
         model->initialize_state(state.data());
@@ -260,16 +279,10 @@ namespace
   elastic_stress_checks()
   {
     std::printf("== elastic_stress (the stable-step probe)\n");
-    const NeoHookean    neo_hookean(rho0, elastic);
-    const J2Plasticity  j2(rho0, elastic, IsotropicHardening::linear(1e8, 0));
-    const DruckerPrager drucker_prager(rho0, elastic, DruckerPrager::cone_from_angles(DruckerPrager::ConeFit::outer, 0.5, 0.2), 1e7, 0, 0);
-    ViscoScramParameters pbx;
-    pbx.shear_moduli     = {350e6, 173.9e6};
-    pbx.relaxation_rates = {0, 7.32e3};
-    const ViscoScram viscoscram(rho0, pbx);
-    for (const MaterialModel *model : std::vector<const MaterialModel *>{&neo_hookean, &j2, &drucker_prager, &viscoscram})
+    const EveryModel models;
+    for (const MaterialModel *model : models.all())
       {
-        const bool          returns = model == &j2 || model == &drucker_prager;
+        const bool          returns = model == &models.j2 || model == &models.drucker_prager;
         std::vector<double> state(model->n_state_variables());
         model->initialize_state(state.data());
         const auto sheared = [](const double gamma) {
