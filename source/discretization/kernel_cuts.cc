@@ -9,6 +9,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace ember
 {
@@ -48,6 +51,46 @@ namespace ember
             }
           if (d == dim)
             return;
+        }
+    }
+
+    /**
+     * The bins of size @p size that the segment a -> a + s passes through,
+     * in order from a (Amanatides and Woo's traversal), until @p f returns
+     * true. Where the segment crosses an edge or a corner exactly, one of
+     * the bins meeting there is skipped: it holds only that point of the
+     * segment.
+     */
+    template <int dim, typename F>
+    void
+    for_each_bin_along(const dealii::Point<dim> &a, const dealii::Tensor<1, dim> &s, const double size, const F &f)
+    {
+      std::array<long, dim>   bin;
+      std::array<long, dim>   step;
+      std::array<double, dim> t_next, t_delta;
+      long                    steps_left = 0;
+      for (unsigned int d = 0; d < dim; ++d)
+        {
+          bin[d]           = static_cast<long>(std::floor(a[d] / size));
+          const long last  = static_cast<long>(std::floor((a[d] + s[d]) / size));
+          steps_left += std::abs(last - bin[d]);
+          step[d]    = s[d] > 0 ? 1 : (s[d] < 0 ? -1 : 0);
+          t_delta[d] = step[d] != 0 ? size / std::abs(s[d]) : std::numeric_limits<double>::infinity();
+          t_next[d]  = step[d] > 0 ? ((bin[d] + 1) * size - a[d]) / s[d] :
+                                     (step[d] < 0 ? (bin[d] * size - a[d]) / s[d] : t_delta[d]);
+        }
+      for (;;)
+        {
+          if (f(bin) || steps_left-- <= 0)
+            return;
+          unsigned int next = 0;
+          for (unsigned int d = 1; d < dim; ++d)
+            if (t_next[d] < t_next[next])
+              next = d;
+          if (t_next[next] > 1)
+            return;
+          bin[next] += step[next];
+          t_next[next] += t_delta[next];
         }
     }
   } // namespace
@@ -186,7 +229,9 @@ namespace ember
     particles.clear();
     quadrants.clear();
     holes.clear();
+    last_query.clear();
     bins.clear();
+    fine_bins.clear();
     std::size_t k = 0;
     for (auto n = static_cast<std::size_t>(values.at(k++)); n > 0; --n)
       particles.insert(static_cast<unsigned int>(values.at(k++)));
@@ -207,6 +252,7 @@ namespace ember
     const unsigned int index = quadrants.size();
     quadrants.push_back(quadrant);
     holes.push_back(make_hole(quadrant));
+    last_query.push_back(0);
     std::array<long, dim> lo, hi;
     for (unsigned int d = 0; d < dim; ++d)
       {
@@ -214,10 +260,51 @@ namespace ember
         hi[d] = static_cast<long>(std::floor(holes.back().hi[d] / bin_size));
       }
     for_each_bin<dim>(lo, hi, [&](const std::array<long, dim> &bin) { bins[bin].push_back(index); });
+    // The fine bins take the box grown by the largest margin blocks() allows.
+    const Hole &hole = holes.back();
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        // Grown about the centroid, as passes_through grows it, and by its slack.
+        const double c = hole.centroid[d], slack = 1e-6 * (1 + largest_margin) * hole.scale;
+        lo[d] = static_cast<long>(std::floor((c + (1 + largest_margin) * (hole.lo[d] - c) - slack) / fine_bin_size()));
+        hi[d] = static_cast<long>(std::floor((c + (1 + largest_margin) * (hole.hi[d] - c) + slack) / fine_bin_size()));
+      }
+    for_each_bin<dim>(lo, hi, [&](const std::array<long, dim> &bin) { fine_bins[bin].push_back(index); });
   }
 
   namespace
   {
+    /**
+     * Whether the segment a -> a + s meets the box [lo, hi] widened by
+     * @p slack in every direction: the slabs of its faces (Kay and Kajiya).
+     */
+    template <int dim>
+    bool
+    segment_meets_box(const dealii::Point<dim> &    a,
+                      const dealii::Tensor<1, dim> &s,
+                      const dealii::Point<dim> &    lo,
+                      const dealii::Point<dim> &    hi,
+                      const double                  slack)
+    {
+      double enter = 0, leave = 1;
+      for (unsigned int d = 0; d < dim; ++d)
+        {
+          const double low = lo[d] - slack, high = hi[d] + slack;
+          if (s[d] == 0)
+            {
+              if (a[d] < low || a[d] > high)
+                return false;
+              continue;
+            }
+          const double t_low = (low - a[d]) / s[d], t_high = (high - a[d]) / s[d];
+          enter              = std::max(enter, std::min(t_low, t_high));
+          leave              = std::min(leave, std::max(t_low, t_high));
+          if (enter > leave)
+            return false;
+        }
+      return true;
+    }
+
     /**
      * Cyrus-Beck clipping of the segment a -> b (direction @p s) against the
      * closed half-space of the plane through @p p0 with unit inward normal
@@ -374,18 +461,16 @@ namespace ember
     const auto   grown  = [&](const dealii::Point<dim> &p) {
       return margin == 0 ? p : hole.centroid + growth * (p - hole.centroid);
     };
-    // Most segments pass far from most holes: their boxes tell.
-    const dealii::Point<dim> box_lo = grown(hole.lo), box_hi = grown(hole.hi);
-    for (unsigned int d = 0; d < dim; ++d)
-      {
-        const double slack = 1e-9 * (box_hi[d] - box_lo[d]);
-        if (std::max(a[d], b[d]) < box_lo[d] - slack || std::min(a[d], b[d]) > box_hi[d] + slack)
-          return false;
-      }
+    // Most segments pass far from most holes: the box tells, widened by a
+    // slack well above the pieces' own tolerances, so that it only rejects
+    // what no piece takes.
+    const dealii::Tensor<1, dim> s     = b - a;
+    const double                 scale = growth * hole.scale;
+    if (!segment_meets_box<dim>(a, s, grown(hole.lo), grown(hole.hi), 1e-6 * scale))
+      return false;
     // Through a convex piece for a positive length: a segment that only
     // touches it, or ends on its boundary coming from outside, is not blocked.
-    const dealii::Tensor<1, dim> s      = b - a;
-    const double                 length = s.norm(), scale = growth * hole.scale;
+    const double length = s.norm();
     for (const auto &piece : hole.pieces)
       {
         double t_in = 0, t_out = 1;
@@ -405,24 +490,27 @@ namespace ember
   {
     if (quadrants.empty())
       return false;
-    std::array<long, dim> lo, hi;
-    for (unsigned int d = 0; d < dim; ++d)
-      {
-        lo[d] = static_cast<long>(std::floor(std::min(a[d], b[d]) / bin_size));
-        hi[d] = static_cast<long>(std::floor(std::max(a[d], b[d]) / bin_size));
-      }
+    if (!(margin >= 0 && margin <= largest_margin))
+      throw std::logic_error("KernelCuts::blocks: a margin of " + std::to_string(margin) + " is outside [0, " +
+                             std::to_string(largest_margin) + "]");
+    // The fine bins the segment passes through: a hole it runs through has
+    // a stretch of it inside, in bins that hold the hole.
+    // A hole in several of the segment's bins is tested once.
+    if (++query == 0)
+      std::fill(last_query.begin(), last_query.end(), 0u), query = 1;
     bool blocked = false;
-    for_each_bin<dim>(lo, hi, [&](const std::array<long, dim> &key) {
-      if (blocked)
-        return;
-      const auto bin = bins.find(key);
-      if (bin != bins.end())
-        for (const unsigned int k : bin->second)
-          if (passes_through(holes[k], a, b, margin))
-            {
-              blocked = true;
-              return;
-            }
+    for_each_bin_along<dim>(a, b - a, fine_bin_size(), [&](const std::array<long, dim> &key) {
+      const auto bin = fine_bins.find(key);
+      if (bin == fine_bins.end())
+        return false;
+      for (const unsigned int k : bin->second)
+        if (last_query[k] != query)
+          {
+            last_query[k] = query;
+            if (passes_through(holes[k], a, b, margin))
+              return blocked = true;
+          }
+      return false;
     });
     return blocked;
   }

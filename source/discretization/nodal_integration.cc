@@ -116,9 +116,32 @@ namespace ember
               cells[index].data.dof_indices = cell_data.dof_indices;
               ++n_empty_cells;
             }
+          else if (unchanged_since_layout(cell, assigned[index]))
+            cells[index] = layout->cells[index];
           else
             evaluate_cell(cell, assigned[index], keep_hessians);
         }
+  }
+
+  template <int dim>
+  bool
+  NodalIntegration<dim>::unchanged_since_layout(const cell_iterator &cell, const std::vector<Assigned> &assigned) const
+  {
+    // No window evaluated in a cell that no cut made since the layout can
+    // reach has changed, so neither have the basis at its particles' points
+    // nor its second derivatives: the layout's cell is what evaluate_cell
+    // would give, bit for bit (the smoothing then takes what it needs
+    // afresh), at the cost of a copy. A rebuild in 3d spent most of its time
+    // on those evaluations and their segment tests.
+    if (layout == nullptr || cuts == nullptr || cuts->near(cell->bounding_box(), layout->n_cut_quadrants))
+      return false;
+    const NodalCell &before = layout->cells[cell->active_cell_index()];
+    if (before.particle.size() != assigned.size())
+      return false;
+    for (unsigned int q = 0; q < assigned.size(); ++q)
+      if (before.particle[q] != assigned[q].particle)
+        return false;
+    return true;
   }
 
   template <int dim>

@@ -8,6 +8,7 @@
 #include <array>
 #include <map>
 #include <set>
+#include <unordered_map>
 #include <vector>
 
 namespace ember
@@ -79,7 +80,7 @@ namespace ember
     /**
      * Whether the segment from @p a to @p b passes through the interior of a
      * cut quadrant (grown by the fraction @p margin about its centroid: a
-     * margin tells the segments that only graze a hole).
+     * margin, at most 0.1, tells the segments that only graze a hole).
      */
     bool
     blocks(const dealii::Point<dim> &a, const dealii::Point<dim> &b, double margin = 0) const;
@@ -147,6 +148,31 @@ namespace ember
     std::set<unsigned int>                           particles;
     std::vector<Quadrant>                            quadrants;
     std::vector<Hole>                                holes; // by quadrant
-    std::map<std::array<long, dim>, std::vector<unsigned int>> bins;
+    struct BinHash
+    {
+      std::size_t
+      operator()(const std::array<long, dim> &bin) const
+      {
+        std::size_t h = 0;
+        for (const long b : bin)
+          h = h * 1000003u ^ std::hash<long>()(b);
+        return h;
+      }
+    };
+    // Bins of the longest support for near(), and finer ones for the
+    // segment tests, so that a segment meets only the holes near its path.
+    std::unordered_map<std::array<long, dim>, std::vector<unsigned int>, BinHash> bins, fine_bins;
+    /** The largest margin blocks() takes: the fine bins hold each hole grown by it. */
+    static constexpr double largest_margin = 0.1;
+    double
+    fine_bin_size() const
+    {
+      return bin_size / 4;
+    }
+    // blocks() marks each hole it has tested with its query's number, so
+    // that a hole in several bins is tested once (work space: a const query
+    // is not safe to share between threads).
+    mutable std::vector<unsigned int> last_query; // by quadrant
+    mutable unsigned int              query = 0;
   };
 } // namespace ember

@@ -274,6 +274,9 @@ namespace ember
      */
     std::vector<bool>
     vertices_to_refresh() const;
+    /** Whether no cut made since the layout can reach @p cell, whose points are @p assigned as the layout's were. */
+    bool
+    unchanged_since_layout(const cell_iterator &cell, const std::vector<Assigned> &assigned) const;
     /** Take point @p q of @p cell, whose particle's nodal domain did not change, from the layout. */
     void
     keep_layout_point(const cell_iterator &cell, unsigned int q);

@@ -137,13 +137,17 @@ namespace ember
     ForceProfile::Scope scope(profile, ForceProfile::kinematics);
     uncorrected_kinematics(cell, data, s);
     // After a cut the material sees F K (separation.cc); F at the points;
-    // a fold (J <= 0) or a NaN ends the run.
+    // a fold (J <= 0) or a NaN at a point not cut ends the run.
+    s.cut.assign(data.n_points(), false);
     for (unsigned int q = 0; q < data.n_points(); ++q)
       {
         if (cuts)
-          s.F[q] = s.F[q] * correction(cell, q);
+          {
+            s.F[q]   = s.F[q] * correction(cell, q);
+            s.cut[q] = cuts->contains(nodal->particle(cell, q));
+          }
         const double J = dealii::determinant(s.F[q]);
-        if (!(J > 0) || !std::isfinite(J))
+        if (!s.cut[q] && (!(J > 0) || !std::isfinite(J)))
           totals.failure =
             "det F = " + std::to_string(J) + " at the point " + point_to_string(data.points[q]) + " (reference position)";
       }
@@ -196,7 +200,7 @@ namespace ember
     for (unsigned int q = 0; q < nq; ++q)
       {
         MechanicsPoint & point = points.at(cell, q);
-        if (cuts && cuts->contains(nodal->particle(cell, q)))
+        if (s.cut[q])
           {
             free_particle_point(point, s, q, totals);
             continue;
@@ -287,6 +291,8 @@ namespace ember
     s.wave_speed = 0;
     for (unsigned int q = 0; q < data.n_points(); ++q)
       {
+        if (s.cut[q]) // no stiffness: its unknown flies free
+          continue;
         const double stretch   = smallest_principal_stretch<dim>(s.F[q]);
         const double step_here = s.h * stretch / s.point_wave_speed[q];
         totals.wave_step       = std::min(totals.wave_step, step_here);
@@ -309,7 +315,10 @@ namespace ember
     // integration each particle's point has its own.
     if (nodal)
       for (unsigned int q = 0; q < s.F.size(); ++q)
-        add_bulk_viscosity_of(cell, q, q + 1, dt, s, totals);
+        {
+          if (!s.cut[q]) // a cut particle's point does no work: nothing to dissipate
+            add_bulk_viscosity_of(cell, q, q + 1, dt, s, totals);
+        }
     else
       add_bulk_viscosity_of(cell, 0, s.F.size(), dt, s, totals);
   }

@@ -126,11 +126,28 @@ namespace ember
     if (added == 0)
       return;
     added += break_off_isolated();
-    // F before the cut, for the corrections K that keep the material's F continuous.
-    const std::vector<dealii::Tensor<2, 3>> F_old  = kinematic_gradients();
-    const auto                              before = rebuild_around_cuts(&added);
+    // F before the cut, for the corrections K that keep the material's F
+    // continuous, and the coefficients the refit starts from.
+    const std::vector<dealii::Tensor<2, 3>> F_old     = kinematic_gradients();
+    const std::array<std::vector<double>, dim> u_uncut = u, v_uncut = v;
+    const auto                              before    = rebuild_around_cuts(&added);
     refit_coefficients(*before);
-    carry_cut_corrections(F_old, kinematic_gradients());
+    std::vector<dealii::Tensor<2, 3>> F_new = kinematic_gradients();
+    while (const unsigned int folded = break_off_folded(F_new))
+      {
+        // Each round refits from the integration before the cut, so the
+        // displacement stays the one the run had.
+        context.log << "  mechanics: t = " << time_now << " s: " << folded
+                    << " particles whose points the rebuilt kinematics fold break off" << std::endl;
+        added += folded + break_off_isolated();
+        u = u_uncut;
+        v = v_uncut;
+        communicate_displacement();
+        rebuild_around_cuts(&added);
+        refit_coefficients(*before);
+        F_new = kinematic_gradients();
+      }
+    carry_cut_corrections(F_old, F_new);
     if (nodal_stabilization)
       rebase_stabilization();
     // The cut supports change the highest frequency: the stable step is re-estimated.
@@ -174,6 +191,29 @@ namespace ember
                !sees_enough_particles(crk.particles(), *cuts, I, cell_shape(cell).dof_indices);
       });
     return added;
+  }
+
+  template <int dim>
+  unsigned int
+  Mechanics<dim>::break_off_folded(const std::vector<dealii::Tensor<2, 3>> &F_new)
+  {
+    // The rebuilt shape functions give a point near the cut a new F; the
+    // correction K = F_new^-1 F_old K_old keeps what the material sees, but
+    // where F_new is folded the point has lost the support that kept its
+    // motion admissible, and any further motion inverts it: its particle
+    // breaks off, as a too thinly covered one does.
+    std::set<unsigned int> folded;
+    std::size_t            p = 0;
+    for (const auto &cell : context.domain.triangulation().active_cell_iterators())
+      if (cell->is_locally_owned())
+        for (unsigned int q = 0; q < cell_shape(cell).n_points(); ++q, ++p)
+          {
+            const unsigned int I = nodal->particle(cell, q);
+            if (!cuts->contains(I) && !(dealii::determinant(F_new[p]) > 0))
+              folded.insert(I);
+          }
+    return cut_nodal_domains(
+      [&](const cell_iterator &, unsigned int, const unsigned int I) { return folded.count(I) > 0; });
   }
 
   template <int dim>
@@ -403,8 +443,9 @@ namespace ember
             for (unsigned int i = 0; i < 3; ++i)
               for (unsigned int j = 0; j < 3; ++j)
                 K[i][j] = stored[3 * i + j];
-            // A cut particle's point carries nothing: its correction does not matter.
-            if (!(dealii::determinant(F_new[p]) > 0))
+            // A cut particle's point carries nothing: its correction does not
+            // matter. Every other point's F_new is unfolded (break_off_folded).
+            if (cuts->contains(nodal->particle(cell, q)))
               continue;
             K = dealii::invert(F_new[p]) * F_old[p] * K;
             for (unsigned int i = 0; i < 3; ++i)
@@ -634,6 +675,7 @@ namespace ember
   template unsigned int Mechanics<dim>::cut_nodal_domains(                  \
     const std::function<bool(const cell_iterator &, unsigned int, unsigned int)> &); \
   template unsigned int Mechanics<dim>::break_off_isolated();               \
+  template unsigned int Mechanics<dim>::break_off_folded(const std::vector<dealii::Tensor<2, 3>> &);  \
   template std::array<std::vector<double>, dim> Mechanics<dim>::relevant_velocity() const; \
   template std::vector<dealii::Tensor<2, 3>> Mechanics<dim>::kinematic_gradients(); \
   template void Mechanics<dim>::carry_cut_corrections(const std::vector<dealii::Tensor<2, 3>> &, \

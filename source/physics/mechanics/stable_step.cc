@@ -91,7 +91,7 @@ namespace ember
       // A cut particle's point reaches no unknown and carries no stress, as
       // in the force loop; its F is not the material's (it may even be
       // inverted), so it is not asked.
-      s.P[q] = cuts && cuts->contains(nodal->particle(cell, q)) ?
+      s.P[q] = s.cut[q] ?
                  dealii::Tensor<2, 3>() :
                  model.elastic_stress(
                    s.F_material[q], stable_step, points.at(cell, q).temperature, material_state.at(cell, q));

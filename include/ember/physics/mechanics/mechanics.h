@@ -128,7 +128,13 @@ namespace ember
       std::vector<double> point_wave_speed;
       /** The equivalent plastic strain each point gained in this update (empty in a probe). */
       std::vector<double> plastic_increment;
-      /** The cell's reference size, smallest principal stretch and fastest wave. */
+      /**
+       * Whether each point is a cut particle's (cell_kinematics): it carries
+       * no stress and reaches no unknown, and its F is not the material's, so
+       * nothing (the fold check, the stable step, the viscosity) looks at it.
+       */
+      std::vector<bool> cut;
+      /** The cell's reference size, smallest principal stretch and fastest wave (over its points not cut). */
       double h = 0, stretch = 0, wave_speed = 0;
       /** Which of the body's materials the cell is made of (BodyMaterials::index). */
       unsigned int material = 0;
@@ -617,6 +623,13 @@ namespace ember
     /** Cut the particles the cuts leave seeing too few others, until none does; returns how many. */
     unsigned int
     break_off_isolated();
+    /**
+     * Cut the particles whose points the rebuilt kinematics fold (det F <= 0
+     * in @p F_new, point after point as kinematic_gradients() gives them);
+     * returns how many.
+     */
+    unsigned int
+    break_off_folded(const std::vector<dealii::Tensor<2, 3>> &F_new);
     /**
      * The nodal integration rebuilt with the current cuts, keeping every
      * cell's list of unknowns, the cells' indices and the pieces renewed;

@@ -1,0 +1,116 @@
+#!/usr/bin/python3
+"""The 3d quarter copper Taylor bar at 1000 m/s with Johnson-Cook failure and cut kernels
+(tests/examples/taylor_bar_copper_3d_quarter_1000_m_per_s_cuts, run longer): how far it gets,
+what its energy account says on the way, and what its cuts cost.
+
+Issue 13 asks for 1000 m/s to 40 us with the energy account within 2%. This bar cuts a particle
+every few tens of ns after 5 us, and every cut rebuilds the nodal integration around it, so the
+rebuild's cost decides how far a run can go (doc/mechanics.md, "Failure and separation").
+
+Usage: verification/taylor_bar_3d_cuts/run.py [--build build] [--end 10e-6] [--tabulate-only]
+A run to 10 us takes about half an hour on one rank here. Writes results.md and results.json
+beside this script; the run stays in <build>/verification/taylor_bar_3d_cuts.
+"""
+import argparse
+import csv
+import json
+import os
+import re
+import subprocess
+
+here = os.path.dirname(os.path.abspath(__file__))
+root = os.path.dirname(os.path.dirname(here))
+parser = argparse.ArgumentParser()
+parser.add_argument("--build", default=os.path.join(root, "build"))
+parser.add_argument("--end", type=float, default=10e-6)
+parser.add_argument("--tabulate-only", action="store_true",
+                    help="re-read the run already in the build folder instead of running it")
+args = parser.parse_args()
+out = os.path.join(args.build, "verification", "taylor_bar_3d_cuts")
+
+# The quick test's settings (tests/examples/taylor_bar_copper_3d_quarter_1000_m_per_s_cuts.args).
+SETTINGS = ["Discretization/Method=crk", "Discretization/CRK/Integration=scni",
+            "Discretization/CRK/Nodal stabilization=natural", "Mechanics/Initial velocity z=-1000",
+            "Material/Failure/Model=johnson-cook", "Mechanics/Separation=cut kernels",
+            "Mechanics/Minimum step fraction=1e-4", "Mechanics/Bulk viscosity quadratic=1.5",
+            "Mechanics/Bulk viscosity linear=0.06", f"Time/End time={args.end:g}",
+            "Output/Formats=none", "Output/Checkpoint interval=1"]
+
+
+def run():
+    command = [os.path.join(args.build, "ember"), os.path.join(root, "prm", "taylor_bar_copper_3d_quarter.prm"),
+               "--output-dir", out]
+    for s in SETTINGS:
+        command += ["--set", s]
+    subprocess.run(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+
+def count_log(path):
+    """Cut events and the particles that broke off, by reason, from the run's log."""
+    counts = {"cut_events": 0, "thinly_covered": 0, "folded": 0, "lanczos_iterations": []}
+    with open(path) as f:
+        for line in f:
+            if "kernels cut (" in line:
+                counts["cut_events"] += 1
+            m = re.search(r": (\d+) particles whose nodal domains the cuts leave too thinly covered", line)
+            if m:
+                counts["thinly_covered"] += int(m.group(1))
+            m = re.search(r": (\d+) particles whose points the rebuilt kinematics fold", line)
+            if m:
+                counts["folded"] += int(m.group(1))
+            m = re.search(r"after (\d+) Lanczos iterations", line)
+            if m:
+                counts["lanczos_iterations"].append(int(m.group(1)))
+    return counts
+
+
+def main():
+    if not args.tabulate_only:
+        run()
+    with open(os.path.join(out, "summary.json")) as f:
+        summary = json.load(f)
+    results, timers = summary["results"], summary["timers"]
+    counts = count_log(os.path.join(out, "log.txt"))
+    with open(os.path.join(out, "time_series.csv")) as f:
+        series = [{"time_us": float(r["time [s]"]) * 1e6, "energy_error": float(r["energy_balance_error [1]"]),
+                   "substeps": int(float(r["mechanics_substeps [1]"]))} for r in csv.DictReader(f)]
+    cuts_time = timers.get("mechanics: kernel cuts", 0.0)
+    record = {"status": summary["status"], "end_time_asked_us": args.end * 1e6,
+              "reached_us": series[-1]["time_us"], "wall_s": summary["wall_time"],
+              "kernel_cuts_s": cuts_time, "estimates_s": timers.get("mechanics: stable-step estimate", 0.0),
+              "forces_s": timers.get("mechanics: forces", 0.0), "commit": summary["commit"],
+              "results": {k: results.get(k) for k in
+                          ["mechanics_substeps", "max_energy_balance_error", "energy_balance_error", "kernel_cuts",
+                           "failed_points", "free_particles", "final_length", "mushroom_radius",
+                           "max_point_temperature", "max_plastic_strain"]},
+              "log": {k: v for k, v in counts.items() if k != "lanczos_iterations"},
+              "series": series}
+    with open(os.path.join(here, "results.json"), "w") as f:
+        json.dump(record, f, indent=1)
+    r = record["results"]
+    lines = ["# 3d quarter copper Taylor bar at 1000 m/s with cut kernels", "",
+             f"Written by run.py (commit {record['commit']}); one rank. Status: **{record['status']}**, "
+             f"reached {record['reached_us']:.2f} us of {record['end_time_asked_us']:.2f} us.", "",
+             "| quantity | value |", "|---|---|",
+             f"| wall time | {record['wall_s']:.0f} s |",
+             f"| kernel cuts (rebuilds and the re-estimates inside them) | {cuts_time:.0f} s "
+             f"({cuts_time / max(r['kernel_cuts'] or 1, 1):.2f} s a cut event) |",
+             f"| stable-step estimates (all) | {record['estimates_s']:.0f} s |",
+             f"| force evaluations | {record['forces_s']:.0f} s |",
+             f"| sub-steps | {r['mechanics_substeps']} |",
+             f"| cut events | {r['kernel_cuts']} |",
+             f"| failed points / free particles | {r['failed_points']} / {r['free_particles']} |",
+             f"| broke off: too thinly covered / folded by the rebuild | {counts['thinly_covered']} / {counts['folded']} |",
+             f"| energy balance error, largest / last | {r['max_energy_balance_error']:.2e} / "
+             f"{r['energy_balance_error']:.2e} |",
+             f"| final length / mushroom radius | {r['final_length'] * 1e3:.2f} mm / "
+             f"{r['mushroom_radius'] * 1e3:.2f} mm |",
+             f"| largest point temperature | {r['max_point_temperature']:.0f} K |", "",
+             "| t (us) | energy balance error | sub-steps |", "|---|---|---|"]
+    lines += [f"| {s['time_us']:.1f} | {s['energy_error']:.2e} | {s['substeps']} |" for s in series]
+    with open(os.path.join(here, "results.md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
+main()
