@@ -71,8 +71,8 @@ namespace ember
       long                    steps_left = 0;
       for (unsigned int d = 0; d < dim; ++d)
         {
-          bin[d]           = static_cast<long>(std::floor(a[d] / size));
-          const long last  = static_cast<long>(std::floor((a[d] + s[d]) / size));
+          bin[d]          = static_cast<long>(std::floor(a[d] / size));
+          const long last = static_cast<long>(std::floor((a[d] + s[d]) / size));
           steps_left += std::abs(last - bin[d]);
           step[d]    = s[d] > 0 ? 1 : (s[d] < 0 ? -1 : 0);
           t_delta[d] = step[d] != 0 ? size / std::abs(s[d]) : std::numeric_limits<double>::infinity();
@@ -494,8 +494,8 @@ namespace ember
       throw std::logic_error("KernelCuts::blocks: a margin of " + std::to_string(margin) + " is outside [0, " +
                              std::to_string(largest_margin) + "]");
     // The fine bins the segment passes through: a hole it runs through has
-    // a stretch of it inside, in bins that hold the hole.
-    // A hole in several of the segment's bins is tested once.
+    // a stretch of it inside, in bins that hold the hole. A hole in several
+    // of those bins is tested once.
     if (++query == 0)
       std::fill(last_query.begin(), last_query.end(), 0u), query = 1;
     bool blocked = false;

@@ -73,12 +73,16 @@ def main():
     counts = count_log(os.path.join(out, "log.txt"))
     with open(os.path.join(out, "time_series.csv")) as f:
         series = [{"time_us": float(r["time [s]"]) * 1e6, "energy_error": float(r["energy_balance_error [1]"]),
+                   "kinetic": float(r["kinetic_energy [J]"]), "stored": float(r["stored_energy [J]"]),
+                   "dissipated": float(r["dissipated_energy [J]"]), "external": float(r["external_work [J]"]),
                    "substeps": int(float(r["mechanics_substeps [1]"]))} for r in csv.DictReader(f)]
     cuts_time = timers.get("mechanics: kernel cuts", 0.0)
     record = {"status": summary["status"], "end_time_asked_us": args.end * 1e6,
               "reached_us": series[-1]["time_us"], "wall_s": summary["wall_time"],
               "kernel_cuts_s": cuts_time, "estimates_s": timers.get("mechanics: stable-step estimate", 0.0),
               "forces_s": timers.get("mechanics: forces", 0.0), "commit": summary["commit"],
+              "source_head": subprocess.run(["git", "-C", root, "rev-parse", "--short", "HEAD"], capture_output=True,
+                                            text=True).stdout.strip(),
               "results": {k: results.get(k) for k in
                           ["mechanics_substeps", "max_energy_balance_error", "energy_balance_error", "kernel_cuts",
                            "failed_points", "free_particles", "final_length", "mushroom_radius",
@@ -89,7 +93,8 @@ def main():
         json.dump(record, f, indent=1)
     r = record["results"]
     lines = ["# 3d quarter copper Taylor bar at 1000 m/s with cut kernels", "",
-             f"Written by run.py (commit {record['commit']}); one rank. Status: **{record['status']}**, "
+             f"Written by run.py: ember built from {record['commit']} (a -dirty build is the tree before "
+             f"its commit), tabulated at {record['source_head']}; one rank. Status: **{record['status']}**, "
              f"reached {record['reached_us']:.2f} us of {record['end_time_asked_us']:.2f} us.", "",
              "| quantity | value |", "|---|---|",
              f"| wall time | {record['wall_s']:.0f} s |",
@@ -106,8 +111,12 @@ def main():
              f"| final length / mushroom radius | {r['final_length'] * 1e3:.2f} mm / "
              f"{r['mushroom_radius'] * 1e3:.2f} mm |",
              f"| largest point temperature | {r['max_point_temperature']:.0f} K |", "",
-             "| t (us) | energy balance error | sub-steps |", "|---|---|---|"]
-    lines += [f"| {s['time_us']:.1f} | {s['energy_error']:.2e} | {s['substeps']} |" for s in series]
+             "The energy account (J): kinetic, stored and dissipated against the initial kinetic energy",
+             "plus the work the boundary terms (symmetry penalties, the wall) did on the body.", "",
+             "| t (us) | kinetic | stored | dissipated | boundary work | energy balance error | sub-steps |",
+             "|---|---|---|---|---|---|---|"]
+    lines += [f"| {s['time_us']:.1f} | {s['kinetic']:.1f} | {s['stored']:.2f} | {s['dissipated']:.1f} | "
+              f"{s['external']:.2f} | {s['energy_error']:.2e} | {s['substeps']} |" for s in series]
     with open(os.path.join(here, "results.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines))

@@ -42,7 +42,7 @@ namespace ember
   public:
     using Quadrant = std::array<dealii::Point<dim>, (1u << dim)>;
 
-    /** @p bin_size: at least the longest segment asked about (the largest support). */
+    /** @p bin_size: at least the longest support (near()'s reach; the segment tests use bins a quarter of it). */
     explicit KernelCuts(double bin_size);
 
     /**

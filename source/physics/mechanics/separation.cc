@@ -128,9 +128,9 @@ namespace ember
     added += break_off_isolated();
     // F before the cut, for the corrections K that keep the material's F
     // continuous, and the coefficients the refit starts from.
-    const std::vector<dealii::Tensor<2, 3>> F_old     = kinematic_gradients();
+    const std::vector<dealii::Tensor<2, 3>>    F_old   = kinematic_gradients();
     const std::array<std::vector<double>, dim> u_uncut = u, v_uncut = v;
-    const auto                              before    = rebuild_around_cuts(&added);
+    const auto                                 before  = rebuild_around_cuts(&added);
     refit_coefficients(*before);
     std::vector<dealii::Tensor<2, 3>> F_new = kinematic_gradients();
     while (const unsigned int folded = break_off_folded(F_new))
