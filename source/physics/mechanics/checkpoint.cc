@@ -105,6 +105,7 @@ namespace ember
     if (cuts->n_cut_particles() == 0)
       return;
     rebuild_around_cuts();
+    cut_boundary_faces();
   }
 
   template <int dim>

@@ -489,6 +489,12 @@ namespace ember
   const ShapeData<dim> &
   Mechanics<dim>::face_shape(const cell_iterator &cell, const unsigned int face) const
   {
+    if (!cut_face_shapes.empty())
+      {
+        const auto cut = cut_face_shapes.find({cell->active_cell_index(), face});
+        if (cut != cut_face_shapes.end())
+          return cut->second;
+      }
     return context.discretization.shapes().face(cell, face);
   }
 

@@ -3,7 +3,9 @@
 // cut out of the kernels, the nodal integration rebuilt around them, the
 // pieces the body has broken into, and the contact forces between them.
 
+#include <deal.II/base/quadrature.h>
 #include <deal.II/base/timer.h>
+#include <deal.II/fe/mapping_q1.h>
 #include <deal.II/lac/full_matrix.h>
 #include <deal.II/lac/vector.h>
 
@@ -23,6 +25,7 @@
 #include <cmath>
 #include <numeric>
 #include <set>
+#include <sstream>
 
 namespace ember
 {
@@ -148,6 +151,7 @@ namespace ember
         F_new = kinematic_gradients();
       }
     carry_cut_corrections(F_old, F_new);
+    cut_boundary_faces();
     if (nodal_stabilization)
       rebase_stabilization();
     // The cut supports change the highest frequency: the stable step is re-estimated.
@@ -214,6 +218,57 @@ namespace ember
           }
     return cut_nodal_domains(
       [&](const cell_iterator &, unsigned int, const unsigned int I) { return folded.count(I) > 0; });
+  }
+
+  template <int dim>
+  void
+  Mechanics<dim>::cut_boundary_faces()
+  {
+    // The uncut face data would still tie a wall or a symmetry plane to
+    // particles the cuts have separated (free particles among them), through
+    // shape functions the body no longer has. Each face near a cut takes the
+    // basis at its points with the cut windows, in the cell's list of
+    // unknowns as before (CRKBasis evaluates a cell's candidates), keeping
+    // its points, weights and normals.
+    const auto &                          crk     = dynamic_cast<const CRKBasis<dim> &>(basis());
+    const auto &                          mapping = dealii::StaticMappingQ1<dim>::mapping;
+    cut_face_shapes.clear();
+    for (const auto &cell : context.domain.triangulation().active_cell_iterators())
+      if (cell->is_locally_owned() && !forced_faces[cell->active_cell_index()].empty() &&
+          cuts->near(cell->bounding_box()))
+        for (const ForcedFace &forced : forced_faces[cell->active_cell_index()])
+          {
+            ShapeData<dim> data = context.discretization.shapes().face(cell, forced.face);
+            for (unsigned int q = 0; q < data.n_points(); ++q)
+              {
+                ShapeData<dim> at_point;
+                const dealii::Point<dim> unit = mapping.transform_real_to_unit_cell(cell, data.points[q]);
+                try
+                  {
+                    crk.reinit(cell, dealii::Quadrature<dim>(std::vector<dealii::Point<dim>>{unit}), at_point, cuts.get());
+                  }
+                catch (const UncoveredPoint &)
+                  {
+                    // Inside a hole: a crack face touches nothing.
+                    at_point.resize(data.n_dofs(), 1);
+                    at_point.dof_indices = data.dof_indices;
+                  }
+                if (at_point.dof_indices != data.dof_indices)
+                  {
+                    std::ostringstream where;
+                    where << "mechanics: the cut basis lists other unknowns than the face data of the boundary face "
+                             "centred at ("
+                          << cell->face(forced.face)->center() << ")";
+                    throw RunError(where.str());
+                  }
+                for (unsigned int i = 0; i < data.n_dofs(); ++i)
+                  {
+                    data.values(i, q)    = at_point.values(i, 0);
+                    data.gradients(i, q) = at_point.gradients(i, 0);
+                  }
+              }
+            cut_face_shapes[{cell->active_cell_index(), forced.face}] = std::move(data);
+          }
   }
 
   template <int dim>
@@ -676,6 +731,7 @@ namespace ember
     const std::function<bool(const cell_iterator &, unsigned int, unsigned int)> &); \
   template unsigned int Mechanics<dim>::break_off_isolated();               \
   template unsigned int Mechanics<dim>::break_off_folded(const std::vector<dealii::Tensor<2, 3>> &);  \
+  template void Mechanics<dim>::cut_boundary_faces();                       \
   template std::array<std::vector<double>, dim> Mechanics<dim>::relevant_velocity() const; \
   template std::vector<dealii::Tensor<2, 3>> Mechanics<dim>::kinematic_gradients(); \
   template void Mechanics<dim>::carry_cut_corrections(const std::vector<dealii::Tensor<2, 3>> &, \

@@ -321,6 +321,12 @@ namespace ember
      * the supports change (separation.cc); identity until the first cut.
      */
     QuadraturePointState cut_correction;
+    /**
+     * The boundary faces near a cut, by (active cell index, face): their
+     * shape data with the cut windows (cut_boundary_faces), which face_shape
+     * gives instead of the uncut Gauss data.
+     */
+    std::map<std::pair<unsigned int, unsigned int>, ShapeData<dim>> cut_face_shapes;
     /** Everything else a point keeps. */
     QuadraturePointData<MechanicsPoint> points;
     /** Prescribed displacement at CRK boundary face points (penalty), by face and point. */
@@ -630,6 +636,14 @@ namespace ember
      */
     unsigned int
     break_off_folded(const std::vector<dealii::Tensor<2, 3>> &F_new);
+    /**
+     * The shape data of the boundary faces with force terms near a cut,
+     * evaluated again with the cut windows, so that the wall and symmetry
+     * terms no longer reach what the cuts separated (a point inside a hole
+     * reaches nothing).
+     */
+    void
+    cut_boundary_faces();
     /**
      * The nodal integration rebuilt with the current cuts, keeping every
      * cell's list of unknowns, the cells' indices and the pieces renewed;
