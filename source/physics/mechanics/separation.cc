@@ -238,22 +238,38 @@ namespace ember
           cuts->near(cell->bounding_box()))
         for (const ForcedFace &forced : forced_faces[cell->active_cell_index()])
           {
-            ShapeData<dim> data = context.discretization.shapes().face(cell, forced.face);
+            ShapeData<dim>                  data = context.discretization.shapes().face(cell, forced.face);
+            std::vector<dealii::Point<dim>> units;
+            for (const auto &x : data.points)
+              units.push_back(mapping.transform_real_to_unit_cell(cell, x));
+            // All the face's points at once; only a face with a point inside a
+            // hole (which no window reaches: a crack face touches nothing) is
+            // evaluated point by point.
+            std::vector<ShapeData<dim>> evaluated(1);
+            try
+              {
+                crk.reinit(cell, dealii::Quadrature<dim>(units), evaluated[0], cuts.get());
+              }
+            catch (const UncoveredPoint &)
+              {
+                evaluated.assign(units.size(), ShapeData<dim>());
+                for (unsigned int q = 0; q < units.size(); ++q)
+                  try
+                    {
+                      crk.reinit(cell, dealii::Quadrature<dim>(std::vector<dealii::Point<dim>>{units[q]}), evaluated[q], cuts.get());
+                    }
+                  catch (const UncoveredPoint &)
+                    {
+                      evaluated[q].resize(data.n_dofs(), 1);
+                      evaluated[q].dof_indices = data.dof_indices;
+                    }
+              }
             for (unsigned int q = 0; q < data.n_points(); ++q)
               {
-                ShapeData<dim> at_point;
-                const dealii::Point<dim> unit = mapping.transform_real_to_unit_cell(cell, data.points[q]);
-                try
-                  {
-                    crk.reinit(cell, dealii::Quadrature<dim>(std::vector<dealii::Point<dim>>{unit}), at_point, cuts.get());
-                  }
-                catch (const UncoveredPoint &)
-                  {
-                    // Inside a hole: a crack face touches nothing.
-                    at_point.resize(data.n_dofs(), 1);
-                    at_point.dof_indices = data.dof_indices;
-                  }
-                if (at_point.dof_indices != data.dof_indices)
+                const bool            batch = evaluated.size() == 1;
+                const ShapeData<dim> &at    = batch ? evaluated[0] : evaluated[q];
+                const unsigned int    r     = batch ? q : 0;
+                if (at.dof_indices != data.dof_indices)
                   {
                     std::ostringstream where;
                     where << "mechanics: the cut basis lists other unknowns than the face data of the boundary face "
@@ -263,8 +279,8 @@ namespace ember
                   }
                 for (unsigned int i = 0; i < data.n_dofs(); ++i)
                   {
-                    data.values(i, q)    = at_point.values(i, 0);
-                    data.gradients(i, q) = at_point.gradients(i, 0);
+                    data.values(i, q)    = at.values(i, r);
+                    data.gradients(i, q) = at.gradients(i, r);
                   }
               }
             cut_face_shapes[{cell->active_cell_index(), forced.face}] = std::move(data);
