@@ -28,13 +28,19 @@ parser.add_argument("--tabulate-only", action="store_true",
 args = parser.parse_args()
 out = os.path.join(args.build, "verification", "taylor_bar_3d_cuts")
 
-# The quick test's settings (tests/examples/taylor_bar_copper_3d_quarter_1000_m_per_s_cuts.args).
-SETTINGS = ["Discretization/Method=crk", "Discretization/CRK/Integration=scni",
-            "Discretization/CRK/Nodal stabilization=natural", "Mechanics/Initial velocity z=-1000",
-            "Material/Failure/Model=johnson-cook", "Mechanics/Separation=cut kernels",
-            "Mechanics/Minimum step fraction=1e-4", "Mechanics/Bulk viscosity quadratic=1.5",
-            "Mechanics/Bulk viscosity linear=0.06", f"Time/End time={args.end:g}",
-            "Output/Formats=none", "Output/Checkpoint interval=1"]
+# The quick test's settings, read from its .args file so that the study runs what the test runs,
+# with its end time replaced.
+TEST_ARGS = os.path.join(root, "tests", "examples", "taylor_bar_copper_3d_quarter_1000_m_per_s_cuts.args")
+
+
+def test_settings():
+    with open(TEST_ARGS) as f:
+        words = [line.strip() for line in f if line.strip()]
+    settings = [words[k + 1] for k in range(len(words) - 1) if words[k] == "--set"]
+    return [s for s in settings if not s.startswith("Time/End time=")]
+
+
+SETTINGS = test_settings() + [f"Time/End time={args.end:g}", "Output/Formats=none", "Output/Checkpoint interval=1"]
 
 
 def run():
