@@ -28,7 +28,7 @@ namespace ember
     stored_order(const typename KernelCuts<dim>::Quadrant &corners)
     {
       if constexpr (dim == 2)
-        return {corners[0], corners[1], corners[3], corners[2]};
+        return {{corners[0], corners[1], corners[3], corners[2]}};
       else
         return corners;
     }
@@ -398,15 +398,15 @@ namespace ember
           {
             // The face's corners round it: its two free bits (e, f) at (0, 0), (1, 0), (1, 1), (0, 1).
             const unsigned int e = (d + 1) % 3, f = (d + 2) % 3, fixed = side << d;
-            const std::array<unsigned int, 4> round{fixed, fixed | (1u << e), fixed | (1u << e) | (1u << f),
-                                                    fixed | (1u << f)};
+            const std::array<unsigned int, 4> round{{fixed, fixed | (1u << e), fixed | (1u << e) | (1u << f),
+                                                     fixed | (1u << f)}};
             dealii::Point<3> face_centre;
             for (const unsigned int k : round)
               face_centre += corners[k] / 4.;
             for (unsigned int k = 0; k < 4; ++k)
               {
                 std::array<typename KernelCuts<3>::HalfSpace, 4> sides;
-                if (tetrahedron_sides({centre, face_centre, corners[round[k]], corners[round[(k + 1) % 4]]},
+                if (tetrahedron_sides({{centre, face_centre, corners[round[k]], corners[round[(k + 1) % 4]]}},
                                       hole.scale,
                                       sides))
                   hole.pieces.push_back(sides);

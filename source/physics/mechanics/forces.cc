@@ -695,24 +695,28 @@ namespace ember
                     PN[c] += P_mean[c][b] * N[b];
                 // The boundary's displacement error, in the constrained directions.
                 dealii::Tensor<1, dim> error;
+                // With the penalty only (Weak boundary form), PN and the
+                // adjoint stay out.
                 if (forced.velocity)
                   {
                     for (unsigned int c = 0; c < dim; ++c)
                       if (prescribed_component[c])
                         {
-                          t[c] += PN[c];
+                          t[c] += nitsche_consistency ? PN[c] : 0.0;
                           error[c] = u_q[c] - face_displacement[forced.slot][q][c];
                         }
                   }
                 else
                   {
-                    t += (PN * N) * N;
+                    if (nitsche_consistency)
+                      t += (PN * N) * N;
                     error = (u_q * N) * N;
                   }
                 // On the axis the Nitsche terms vanish with 2 pi R: a plain
                 // penalty holds u_r = 0 there.
                 t_penalty -= (on_axis(X, s.h) ? kappa : nitsche.kappa) * error;
-                adjoint += ds * adjoint_stress(reference_tangent[s.material], error, N);
+                if (nitsche_consistency)
+                  adjoint += ds * adjoint_stress(reference_tangent[s.material], error, N);
                 penalized = true;
               }
             const dealii::Tensor<1, dim> measured = t * ds + t_penalty * ds_penalty;
@@ -720,7 +724,7 @@ namespace ember
               s.f_boundary[local[a]] += measured * face_data.values(a, q);
           }
       }
-    if (penalized)
+    if (penalized && nitsche_consistency)
       add_adjoint_consistency(adjoint, nitsche.mean, s.f_boundary);
   }
 

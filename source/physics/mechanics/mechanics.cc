@@ -123,6 +123,17 @@ namespace ember
                         "at finite strain it needs a margin (FE with F-bar at 20% stretch went "
                         "unstable at 2). Larger values hold the boundary closer and shorten the "
                         "stable sub-step.");
+      prm.declare_entry("Weak boundary form",
+                        "nitsche",
+                        Selection("nitsche|penalty only"),
+                        "The terms of weakly imposed velocity and symmetry boundaries. nitsche: the "
+                        "consistency traction, its symmetric counterpart and the penalty (exact in the "
+                        "patch test). penalty only: the penalty kappa of Nitsche factor alone, a spring "
+                        "that does no net work, at the price of a boundary error of order P N / kappa. "
+                        "Under large plastic strain the consistency traction (from the plastic stress) and "
+                        "the symmetric term (from the elastic tangent) are no longer each other's "
+                        "transpose and can put energy into the body (doc/mechanics.md, \"Weak boundaries "
+                        "under plastic flow\").");
       prm.declare_entry("Hourglass stiffness",
                         "0.001",
                         ember::Patterns::Positive(),
@@ -307,6 +318,7 @@ namespace ember
     cfl_safety = scene.get_positive_double("Mechanics/CFL safety factor");
     penalty_factor        = scene.get_positive_double("Mechanics/Penalty factor");
     nitsche_factor        = scene.get_positive_double("Mechanics/Nitsche factor");
+    nitsche_consistency   = scene.get("Mechanics/Weak boundary form") == "nitsche";
     if (nitsche_factor <= 1)
       scene.fail("Mechanics/Nitsche factor",
                  "must exceed 1: at or below it the boundary terms can make the stiffness indefinite, and the "

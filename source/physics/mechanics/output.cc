@@ -244,7 +244,7 @@ namespace ember
         }
     double everywhere[3];
     dealii::Utilities::MPI::sum(heats, context.domain.communicator(), everywhere);
-    return {everywhere[0], everywhere[1], everywhere[2]};
+    return {{everywhere[0], everywhere[1], everywhere[2]}};
   }
 
   template <int dim>

@@ -202,6 +202,8 @@ namespace ember
     double                         cfl_safety;
     double                         penalty_factor;
     double                         nitsche_factor;
+    /** Whether weak boundaries carry Nitsche's consistency and symmetric terms (Weak boundary form = nitsche), or the penalty alone. */
+    bool                           nitsche_consistency = true;
     double                         hourglass_stiffness;
     /** The CRK basis' points at its particles (Discretization/CRK/Integration = scni or snni); null otherwise. */
     std::unique_ptr<NodalIntegration<dim>> nodal;
