@@ -538,7 +538,10 @@ namespace ember
 
     context.log << "  mechanics: " << geometry_name(geometry) << ", material " << materials->describe()
                 << (use_mean_dilatation ? ", mean dilatation" : "")
-                << (strong_boundaries ? ", strong" : ", penalty") << " boundary conditions" << std::endl;
+                << (strong_boundaries     ? ", strong boundary conditions" :
+                    nitsche_consistency ? ", penalty boundary conditions" :
+                                          ", penalty boundary conditions without Nitsche's consistency terms")
+                << std::endl;
     if (!basis().interpolates())
       log_support_sizes();
   }
