@@ -114,6 +114,17 @@ namespace ember
       const double h = cloud.spacing(I);
       return dealii::determinant(scatter) > 1e-1 * std::pow(h * h, dim);
     }
+
+    /**
+     * The largest Lebesgue constant (sum of |N_I|) a cut face point may have.
+     * Beyond it the cuts leave the point a support to one side, which
+     * extrapolates: a rebuild then moves the point by that many times the
+     * coefficients' differences, with no motion of the body, and a wall or
+     * penalty spring there releases energy nothing put in. In the 3d bar at
+     * 1000 m/s with cuts, by 8 us about 22000 cut face points had 1-2, 1222
+     * had 2-3, 12 had 3-4; one at 25 put 263 J into the body in one cut.
+     */
+    constexpr double largest_face_lebesgue = 3;
   } // namespace
 
   template <int dim>
@@ -151,7 +162,10 @@ namespace ember
         F_new = kinematic_gradients();
       }
     carry_cut_corrections(F_old, F_new);
-    cut_boundary_faces();
+    if (const unsigned int extrapolating = cut_boundary_faces())
+      context.log << "  mechanics: t = " << time_now << " s: " << extrapolating
+                  << " boundary face points whose cut support extrapolates (Lebesgue constant above "
+                  << largest_face_lebesgue << ") reach nothing" << std::endl;
     if (nodal_stabilization)
       rebase_stabilization();
     // The cut supports change the highest frequency: the stable step is re-estimated.
@@ -221,7 +235,7 @@ namespace ember
   }
 
   template <int dim>
-  void
+  unsigned int
   Mechanics<dim>::cut_boundary_faces()
   {
     // The uncut face data would still tie a wall or a symmetry plane to
@@ -233,6 +247,7 @@ namespace ember
     const auto &                          crk     = dynamic_cast<const CRKBasis<dim> &>(basis());
     const auto &                          mapping = dealii::StaticMappingQ1<dim>::mapping;
     cut_face_shapes.clear();
+    unsigned int extrapolating = 0;
     for (const auto &cell : context.domain.triangulation().active_cell_iterators())
       if (cell->is_locally_owned() && !forced_faces[cell->active_cell_index()].empty() &&
           cuts->near(cell->bounding_box()))
@@ -277,14 +292,21 @@ namespace ember
                           << cell->face(forced.face)->center() << ")";
                     throw RunError(where.str());
                   }
+                double lebesgue = 0;
+                for (unsigned int i = 0; i < data.n_dofs(); ++i)
+                  lebesgue += std::abs(at.values(i, r));
+                // An extrapolating point reaches nothing, as a point in a hole.
+                const bool reaches = lebesgue <= largest_face_lebesgue;
+                extrapolating += reaches ? 0 : 1;
                 for (unsigned int i = 0; i < data.n_dofs(); ++i)
                   {
-                    data.values(i, q)    = at.values(i, r);
-                    data.gradients(i, q) = at.gradients(i, r);
+                    data.values(i, q)    = reaches ? at.values(i, r) : 0.0;
+                    data.gradients(i, q) = reaches ? at.gradients(i, r) : dealii::Tensor<1, dim>();
                   }
               }
             cut_face_shapes[{cell->active_cell_index(), forced.face}] = std::move(data);
           }
+    return dealii::Utilities::MPI::sum(extrapolating, context.domain.communicator());
   }
 
   template <int dim>
@@ -747,7 +769,7 @@ namespace ember
     const std::function<bool(const cell_iterator &, unsigned int, unsigned int)> &); \
   template unsigned int Mechanics<dim>::break_off_isolated();               \
   template unsigned int Mechanics<dim>::break_off_folded(const std::vector<dealii::Tensor<2, 3>> &);  \
-  template void Mechanics<dim>::cut_boundary_faces();                       \
+  template unsigned int Mechanics<dim>::cut_boundary_faces();                       \
   template std::array<std::vector<double>, dim> Mechanics<dim>::relevant_velocity() const; \
   template std::vector<dealii::Tensor<2, 3>> Mechanics<dim>::kinematic_gradients(); \
   template void Mechanics<dim>::carry_cut_corrections(const std::vector<dealii::Tensor<2, 3>> &, \

@@ -641,10 +641,11 @@ namespace ember
     /**
      * The shape data of the boundary faces with force terms near a cut,
      * evaluated again with the cut windows, so that the wall and symmetry
-     * terms no longer reach what the cuts separated (a point inside a hole
-     * reaches nothing).
+     * terms no longer reach what the cuts separated (a point inside a hole,
+     * or whose cut support extrapolates, reaches nothing). Returns how many
+     * points extrapolate.
      */
-    void
+    unsigned int
     cut_boundary_faces();
     /**
      * The nodal integration rebuilt with the current cuts, keeping every
