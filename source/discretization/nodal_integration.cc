@@ -481,6 +481,16 @@ namespace ember
   }
 
   template <int dim>
+  void
+  NodalIntegration<dim>::drop_second_derivatives(const cell_iterator &cell, const unsigned int q)
+  {
+    NodalCell &nodal = cells[cell->active_cell_index()];
+    if (nodal.hessians.n_elements() > 0)
+      for (unsigned int i = 0; i < nodal.data.n_dofs(); ++i)
+        nodal.hessians(i, q) = dealii::Tensor<2, dim>();
+  }
+
+  template <int dim>
   double
   NodalIntegration<dim>::particle_value(const cell_iterator &cell, const unsigned int i, const unsigned int q) const
   {

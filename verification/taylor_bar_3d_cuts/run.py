@@ -40,7 +40,10 @@ def test_settings():
     return [s for s in settings if not s.startswith("Time/End time=")]
 
 
-SETTINGS = test_settings() + [f"Time/End time={args.end:g}", "Output/Formats=none", "Output/Checkpoint interval=1"]
+# Locate stiffest mode changes nothing in the run; its log lines say where each estimate's
+# stiffest mode sits, which is what a collapsing sub-step needs explained.
+SETTINGS = test_settings() + [f"Time/End time={args.end:g}", "Output/Formats=none", "Output/Checkpoint interval=1",
+                              "Mechanics/Locate stiffest mode=true"]
 
 
 def run():
@@ -70,20 +73,56 @@ def count_log(path):
     return counts
 
 
+def value(v, spec, scale=1.0):
+    """v formatted by spec, or n/a for a result a stopped run did not write."""
+    return "n/a" if v is None else format(v * scale, spec)
+
+
+def stiff_estimates(path, count=12):
+    """The estimates with the largest omega_max, each with where its mode sits (Locate stiffest mode)."""
+    estimates = []
+    with open(path) as f:
+        for line in f:
+            m = re.search(r"omega_max = (\S+) 1/s after \d+ Lanczos iterations at t = (\S+) s", line)
+            if m:
+                estimates.append({"omega": float(m.group(1)), "time_us": float(m.group(2)) * 1e6, "where": ""})
+            m = re.search(r"mechanics: stiffest mode (.*)$", line)
+            if m and estimates:
+                estimates[-1]["where"] = m.group(1)
+    if not estimates:
+        return [], 0.0, 0
+    median = sorted(e["omega"] for e in estimates)[len(estimates) // 2]
+    # One row a place: successive estimates often find the same mode again.
+    places = {}
+    for e in estimates:
+        place = e["where"].split(")")[0] + ")"
+        if place not in places or e["omega"] > places[place]["omega"]:
+            first = places.get(place, e)
+            places[place] = dict(e, first_us=min(first.get("first_us", e["time_us"]), e["time_us"]),
+                                 last_us=max(first.get("last_us", e["time_us"]), e["time_us"]),
+                                 estimates=first.get("estimates", 0))
+        places[place]["estimates"] += 1
+        places[place]["first_us"] = min(places[place]["first_us"], e["time_us"])
+        places[place]["last_us"] = max(places[place]["last_us"], e["time_us"])
+    return sorted(places.values(), key=lambda e: -e["omega"])[:count], median, len(estimates)
+
+
 def main():
     if not args.tabulate_only:
         run()
     with open(os.path.join(out, "summary.json")) as f:
         summary = json.load(f)
-    results, timers = summary["results"], summary["timers"]
+    # A run that stopped has no timers and only the results it reached; its message says why.
+    results, timers = summary.get("results") or {}, summary.get("timers") or {}
     counts = count_log(os.path.join(out, "log.txt"))
+    stiffest, median_omega, n_estimates = stiff_estimates(os.path.join(out, "log.txt"))
     with open(os.path.join(out, "time_series.csv")) as f:
         series = [{"time_us": float(r["time [s]"]) * 1e6, "energy_error": float(r["energy_balance_error [1]"]),
                    "kinetic": float(r["kinetic_energy [J]"]), "stored": float(r["stored_energy [J]"]),
                    "dissipated": float(r["dissipated_energy [J]"]), "external": float(r["external_work [J]"]),
                    "substeps": int(float(r["mechanics_substeps [1]"]))} for r in csv.DictReader(f)]
     cuts_time = timers.get("mechanics: kernel cuts", 0.0)
-    record = {"status": summary["status"], "end_time_asked_us": args.end * 1e6,
+    record = {"status": summary["status"], "message": summary.get("message", ""), "end_time_asked_us": args.end * 1e6,
               "reached_us": series[-1]["time_us"], "wall_s": summary["wall_time"],
               "kernel_cuts_s": cuts_time, "estimates_s": timers.get("mechanics: stable-step estimate", 0.0),
               "forces_s": timers.get("mechanics: forces", 0.0), "commit": summary["commit"],
@@ -94,6 +133,7 @@ def main():
                            "failed_points", "free_particles", "final_length", "mushroom_radius",
                            "max_point_temperature", "max_plastic_strain"]},
               "log": {k: v for k, v in counts.items() if k != "lanczos_iterations"},
+              "stiffest_estimates": stiffest, "median_omega": median_omega,
               "series": series}
     with open(os.path.join(here, "results.json"), "w") as f:
         json.dump(record, f, indent=1)
@@ -101,28 +141,35 @@ def main():
     lines = ["# 3d quarter copper Taylor bar at 1000 m/s with cut kernels", "",
              f"Written by run.py: ember built from {record['commit']} (a -dirty build is the tree before "
              f"its commit), tabulated at {record['source_head']}; one rank. Status: **{record['status']}**, "
-             f"reached {record['reached_us']:.2f} us of {record['end_time_asked_us']:.2f} us.", "",
+             f"reached {record['reached_us']:.2f} us of {record['end_time_asked_us']:.2f} us."
+             + (f" It stopped: {record['message']}" if record["message"] else ""), "",
              "| quantity | value |", "|---|---|",
              f"| wall time | {record['wall_s']:.0f} s |",
              f"| kernel cuts (rebuilds and the re-estimates inside them) | {cuts_time:.0f} s "
-             f"({cuts_time / max(r['kernel_cuts'] or 1, 1):.2f} s a cut event) |",
+             f"({cuts_time / max(r['kernel_cuts'] or counts['cut_events'] or 1, 1):.2f} s a cut event) |",
              f"| stable-step estimates (all) | {record['estimates_s']:.0f} s |",
              f"| force evaluations | {record['forces_s']:.0f} s |",
-             f"| sub-steps | {r['mechanics_substeps']} |",
-             f"| cut events | {r['kernel_cuts']} |",
-             f"| failed points / free particles | {r['failed_points']} / {r['free_particles']} |",
+             f"| sub-steps | {value(r['mechanics_substeps'], '')} |",
+             f"| cut events | {value(r['kernel_cuts'], '')} |",
+             f"| failed points / free particles | {value(r['failed_points'], '')} / {value(r['free_particles'], '')} |",
              f"| broke off: too thinly covered / folded by the rebuild | {counts['thinly_covered']} / {counts['folded']} |",
-             f"| energy balance error, largest / last | {r['max_energy_balance_error']:.2e} / "
-             f"{r['energy_balance_error']:.2e} |",
-             f"| final length / mushroom radius | {r['final_length'] * 1e3:.2f} mm / "
-             f"{r['mushroom_radius'] * 1e3:.2f} mm |",
-             f"| largest point temperature | {r['max_point_temperature']:.0f} K |", "",
+             f"| energy balance error, largest / last | {value(r['max_energy_balance_error'], '.2e')} / "
+             f"{value(r['energy_balance_error'], '.2e')} |",
+             f"| final length / mushroom radius | {value(r['final_length'], '.2f', 1e3)} mm / "
+             f"{value(r['mushroom_radius'], '.2f', 1e3)} mm |",
+             f"| largest point temperature | {value(r['max_point_temperature'], '.0f')} K |", "",
              "The energy account (J): kinetic, stored and dissipated against the initial kinetic energy",
              "plus the work the boundary terms (symmetry penalties, the wall) did on the body.", "",
              "| t (us) | kinetic | stored | dissipated | boundary work | energy balance error | sub-steps |",
              "|---|---|---|---|---|---|---|"]
     lines += [f"| {s['time_us']:.1f} | {s['kinetic']:.1f} | {s['stored']:.2f} | {s['dissipated']:.1f} | "
               f"{s['external']:.2f} | {s['energy_error']:.2e} | {s['substeps']} |" for s in series]
+    lines += ["", f"Where the stiffest modes of the run's {n_estimates} stable-step estimates sit (their median "
+              f"omega_max: {median_omega:.3g} 1/s; Mechanics/Locate stiffest mode), one row a place, the stiffest "
+              "first; each row quotes its stiffest estimate:", "",
+              "| t (us), first - last | estimates | omega_max (1/s) | x median | the mode |", "|---|---|---|---|---|"]
+    lines += [f"| {e['first_us']:.3f} - {e['last_us']:.3f} | {e['estimates']} | {e['omega']:.3g} | "
+              f"{e['omega'] / median_omega:.1f} | {e['where']} |" for e in stiffest]
     with open(os.path.join(here, "results.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines))

@@ -134,6 +134,13 @@ namespace ember
     /** Second derivatives of the shape functions at the points of @p cell; null when not kept. */
     const PointMajorTable<dealii::Tensor<2, dim>> *
     hessians(const cell_iterator &cell) const;
+    /**
+     * Drop the second derivatives at point @p q of @p cell, so that the
+     * stabilization acts there no more (Mechanics does it where a cut basis's
+     * differences are no measure of them).
+     */
+    void
+    drop_second_derivatives(const cell_iterator &cell, unsigned int q);
     /** The second moment int (x_d - x_I,d)^2 dV of the nodal domain of point @p q of @p cell (any d). */
     double
     moment(const cell_iterator &cell, unsigned int q) const;

@@ -647,10 +647,11 @@ namespace ember
 
     // The first Piola traction P N of a penalized boundary comes from the
     // cell's mean effective stress: exact for homogeneous states, which is
-    // what makes the CRK patch test pass.
+    // what makes the CRK patch test pass. The penalty alone (Weak boundary
+    // form) does not need it.
     dealii::Tensor<2, 3> P_mean;
     double               volume = 0;
-    for (unsigned int q = 0; q < s.P.size(); ++q)
+    for (unsigned int q = 0; nitsche_consistency && q < s.P.size(); ++q)
       {
         P_mean += s.W[q] * s.P[q];
         volume += s.W[q];
@@ -688,29 +689,33 @@ namespace ember
               }
             if (forced.penalized)
               {
-                const auto &           N = face_data.normals[q];
-                dealii::Tensor<1, dim> PN;
-                for (unsigned int c = 0; c < dim; ++c)
-                  for (unsigned int b = 0; b < dim; ++b)
-                    PN[c] += P_mean[c][b] * N[b];
+                const auto &N = face_data.normals[q];
                 // The boundary's displacement error, in the constrained directions.
                 dealii::Tensor<1, dim> error;
-                // With the penalty only (Weak boundary form), PN and the
-                // adjoint stay out.
                 if (forced.velocity)
                   {
                     for (unsigned int c = 0; c < dim; ++c)
                       if (prescribed_component[c])
-                        {
-                          t[c] += nitsche_consistency ? PN[c] : 0.0;
-                          error[c] = u_q[c] - face_displacement[forced.slot][q][c];
-                        }
+                        error[c] = u_q[c] - face_displacement[forced.slot][q][c];
                   }
                 else
+                  error = (u_q * N) * N;
+                // With the penalty only (Weak boundary form), the traction
+                // P N and the adjoint stay out.
+                if (nitsche_consistency)
                   {
-                    if (nitsche_consistency)
+                    dealii::Tensor<1, dim> PN;
+                    for (unsigned int c = 0; c < dim; ++c)
+                      for (unsigned int b = 0; b < dim; ++b)
+                        PN[c] += P_mean[c][b] * N[b];
+                    if (forced.velocity)
+                      {
+                        for (unsigned int c = 0; c < dim; ++c)
+                          if (prescribed_component[c])
+                            t[c] += PN[c];
+                      }
+                    else
                       t += (PN * N) * N;
-                    error = (u_q * N) * N;
                   }
                 // On the axis the Nitsche terms vanish with 2 pi R: a plain
                 // penalty holds u_r = 0 there.

@@ -62,6 +62,17 @@ namespace ember
                         "With Stable step estimate = eigenvalue: estimate again every this many "
                         "sub-steps as the body deforms (an estimate costs a force evaluation an "
                         "iteration, at most 50 iterations); 0: never on that account.");
+      prm.declare_entry("Locate stiffest mode",
+                        "false",
+                        Bool(),
+                        "With Stable step estimate = eigenvalue: each estimate's log line also says "
+                        "where its stiffest mode (the Ritz vector of omega_max) sits: the point where "
+                        "its largest unknown's shape function peaks, that unknown's share of the mode, "
+                        "how many unknowns it spreads over, the volume ratio, plastic strain and mass "
+                        "there, and which force term (material, stabilization, hourglass, boundary) makes "
+                        "it stiff; a diagnostic for a sub-step that collapses. It keeps the Lanczos "
+                        "vectors (up to 50 copies of the displacement) and costs eight more force probes "
+                        "an estimate.");
     }
 
     /** How failed particles cut the kernels, and how the pieces meet. */
@@ -98,20 +109,11 @@ namespace ember
                         "that finds some rebuilds the nodal integration).");
     }
 
+    /** The terms of weakly imposed velocity and symmetry boundaries. */
     void
-    declare_scheme_parameters(dealii::ParameterHandler &prm)
+    declare_weak_boundary_parameters(dealii::ParameterHandler &prm)
     {
       using namespace dealii::Patterns;
-      prm.declare_entry("CFL safety factor",
-                        "0.5",
-                        Double(0, 1),
-                        "Sub-step = factor * the critical sub-step (see Stable step estimate); in "
-                        "(0, 1], since central differences are unstable beyond the critical step.");
-      prm.declare_entry("Penalty factor",
-                        "10",
-                        ember::Patterns::Positive(),
-                        "beta in the penalty stiffness beta rho0 c0^2 / h of wall contact; with "
-                        "Stable step estimate = spacing the sub-step shrinks by sqrt(1 + beta / 2).");
       prm.declare_entry("Nitsche factor",
                         "4",
                         ember::Patterns::Positive(),
@@ -119,7 +121,8 @@ namespace ember
                         "penalty) use Nitsche's method: the consistency traction P N, its symmetric "
                         "counterpart and a penalty kappa = factor * rho0 c0^2 |G| / V on each cell, "
                         "|G| its constrained boundary and V its volume. Above 1 the operator is "
-                        "positive definite at rest (doc/mechanics.md), so the factor must exceed 1; "
+                        "positive definite at rest (doc/mechanics.md), so the factor must exceed 1 "
+                        "(with Weak boundary form = penalty only any positive factor is stable); "
                         "at finite strain it needs a margin (FE with F-bar at 20% stretch went "
                         "unstable at 2). Larger values hold the boundary closer and shorten the "
                         "stable sub-step.");
@@ -134,6 +137,22 @@ namespace ember
                         "the symmetric term (from the elastic tangent) are no longer each other's "
                         "transpose and can put energy into the body (doc/mechanics.md, \"Weak boundaries "
                         "under plastic flow\").");
+    }
+
+    void
+    declare_scheme_parameters(dealii::ParameterHandler &prm)
+    {
+      using namespace dealii::Patterns;
+      prm.declare_entry("CFL safety factor",
+                        "0.5",
+                        Double(0, 1),
+                        "Sub-step = factor * the critical sub-step (see Stable step estimate); in "
+                        "(0, 1], since central differences are unstable beyond the critical step.");
+      prm.declare_entry("Penalty factor",
+                        "10",
+                        ember::Patterns::Positive(),
+                        "beta in the penalty stiffness beta rho0 c0^2 / h of wall contact; with "
+                        "Stable step estimate = spacing the sub-step shrinks by sqrt(1 + beta / 2).");
       prm.declare_entry("Hourglass stiffness",
                         "0.001",
                         ember::Patterns::Positive(),
@@ -285,6 +304,7 @@ namespace ember
   {
     prm.enter_subsection("Mechanics");
     declare_scheme_parameters(prm);
+    declare_weak_boundary_parameters(prm);
     declare_separation_parameters(prm);
     declare_stable_step_parameters(prm);
     declare_boundary_parameters(prm);
@@ -319,11 +339,17 @@ namespace ember
     penalty_factor        = scene.get_positive_double("Mechanics/Penalty factor");
     nitsche_factor        = scene.get_positive_double("Mechanics/Nitsche factor");
     nitsche_consistency   = scene.get("Mechanics/Weak boundary form") == "nitsche";
-    if (nitsche_factor <= 1)
+    // Only Nitsche's consistency pair can make the stiffness indefinite; a
+    // spring of any positive stiffness (penalty only) cannot.
+    if (nitsche_consistency && nitsche_factor <= 1)
       scene.fail("Mechanics/Nitsche factor",
-                 "must exceed 1: at or below it the boundary terms can make the stiffness indefinite, and the "
-                 "explicit steps then grow without bound");
+                 "must exceed 1 with Weak boundary form = nitsche: at or below it the boundary terms can make the "
+                 "stiffness indefinite, and the explicit steps then grow without bound");
     eigenvalue_step       = scene.get("Mechanics/Stable step estimate") == "eigenvalue";
+    locate_stiffest_mode  = scene.get_bool("Mechanics/Locate stiffest mode");
+    if (locate_stiffest_mode && !eigenvalue_step)
+      scene.fail("Mechanics/Locate stiffest mode",
+                 "needs Mechanics/Stable step estimate = eigenvalue: the spacing bound has no mode to locate");
     eigenvalue_refresh_interval = static_cast<unsigned int>(scene.get_integer("Mechanics/Eigenvalue refresh interval"));
     eigenvalue_refresh_fraction = scene.get_double("Mechanics/Eigenvalue refresh fraction");
     hourglass_stiffness   = scene.get_positive_double("Mechanics/Hourglass stiffness");

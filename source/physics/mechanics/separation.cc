@@ -29,6 +29,32 @@
 
 namespace ember
 {
+  namespace
+  {
+    /**
+     * How far a point's second derivatives may grow past their uncut size
+     * before the stabilization there is dropped. They are differences of
+     * the cut basis's gradients over 1e-4 h; where the cut leaves the point
+     * a nearly degenerate support, the difference is no second derivative:
+     * in the 3d bar at 1000 m/s with cuts, one point on the bar's surface
+     * reached 700 times its uncut size at 6.65 us, and its stabilization
+     * alone set omega_max to 1.24e10 1/s, 25 times the run's median, while
+     * every other point near a cut stayed within 0.25-2 times its own.
+     */
+    constexpr double largest_hessian_growth = 10;
+
+    /** Sum over the unknowns of |second derivatives| (Frobenius) at point @p q of @p hessians. */
+    template <int dim>
+    double
+    hessian_sum(const PointMajorTable<dealii::Tensor<2, dim>> &hessians, const unsigned int n_dofs, const unsigned int q)
+    {
+      double sum = 0;
+      for (unsigned int i = 0; i < n_dofs; ++i)
+        sum += hessians(i, q).norm();
+      return sum;
+    }
+  } // namespace
+
   template <int dim>
   void
   Mechanics<dim>::setup_separation()
@@ -47,6 +73,15 @@ namespace ember
     for (unsigned int k = 0; k < cut_correction.data.size(); k += 9)
       for (unsigned int i = 0; i < 3; ++i)
         cut_correction.data[k + 4 * i] = 1;
+    if (nodal_stabilization)
+      {
+        uncut_hessian_size.reinit(context.domain.triangulation(), nodal->points_per_cell(), 1);
+        for (const auto &cell : context.domain.triangulation().active_cell_iterators())
+          if (cell->is_locally_owned())
+            for (unsigned int q = 0; q < nodal->points_per_cell()[cell->active_cell_index()]; ++q)
+              *uncut_hessian_size.at(cell, q) =
+                hessian_sum(*nodal->hessians(cell), nodal->cell(cell).n_dofs(), q);
+      }
     context.log << "  mechanics: failed particles cut the kernels (looked for every " << separation_interval
                 << " sub-steps)" << std::endl;
   }
@@ -441,10 +476,36 @@ namespace ember
         }
     auto before = std::move(nodal);
     nodal       = std::move(rebuilt);
+    if (const unsigned int dropped = limit_cut_second_derivatives())
+      context.log << "  mechanics: t = " << time_now << " s: " << dropped
+                  << " points near the cuts whose second derivatives grew past " << largest_hessian_growth
+                  << " times their uncut size drop the stabilization" << std::endl;
     index_cell_unknowns();
     if (piece_contact)
       piece_contact->set_pieces(piece_labels().first);
     return before;
+  }
+
+  template <int dim>
+  unsigned int
+  Mechanics<dim>::limit_cut_second_derivatives()
+  {
+    if (!nodal_stabilization)
+      return 0;
+    unsigned int dropped = 0;
+    for (const auto &cell : context.domain.triangulation().active_cell_iterators())
+      if (cell->is_locally_owned() && cuts->near(cell->bounding_box()))
+        {
+          const auto *hessians = nodal->hessians(cell);
+          for (unsigned int q = 0; hessians != nullptr && q < nodal->points_per_cell()[cell->active_cell_index()]; ++q)
+            if (hessian_sum(*hessians, nodal->cell(cell).n_dofs(), q) >
+                largest_hessian_growth * *uncut_hessian_size.at(cell, q))
+              {
+                nodal->drop_second_derivatives(cell, q);
+                ++dropped;
+              }
+        }
+    return dealii::Utilities::MPI::sum(dropped, context.domain.communicator());
   }
 
   template <int dim>
@@ -765,6 +826,7 @@ namespace ember
   template void Mechanics<dim>::rebase_stabilization();                     \
   template void Mechanics<dim>::refit_coefficients(const NodalIntegration<dim> &); \
   template std::unique_ptr<NodalIntegration<dim>> Mechanics<dim>::rebuild_around_cuts(unsigned int *); \
+  template unsigned int Mechanics<dim>::limit_cut_second_derivatives();      \
   template unsigned int Mechanics<dim>::cut_nodal_domains(                  \
     const std::function<bool(const cell_iterator &, unsigned int, unsigned int)> &); \
   template unsigned int Mechanics<dim>::break_off_isolated();               \

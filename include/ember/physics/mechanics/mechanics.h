@@ -24,6 +24,7 @@
 #include <map>
 #include <memory>
 #include <set>
+#include <string>
 #include <vector>
 
 namespace ember
@@ -241,6 +242,8 @@ namespace ember
     /** Lanczos iterations: at most this many, until the Ritz residual bound is below the tolerance. */
     static constexpr unsigned int max_eigenvalue_iterations = 50;
     static constexpr double       eigenvalue_tolerance      = 1e-3;
+    /** Whether each estimate's log line says where its stiffest mode sits (Locate stiffest mode). */
+    bool locate_stiffest_mode = false;
     /** The critical step 2 / omega_max over the spacing bound, from the estimates (0: none yet). */
     double        step_calibration        = 0;
     double        last_spacing_bound      = 0;
@@ -323,6 +326,12 @@ namespace ember
      * the supports change (separation.cc); identity until the first cut.
      */
     QuadraturePointState cut_correction;
+    /**
+     * With cut kernels and the stabilization: each point's sum of
+     * |second derivatives| over its unknowns before any cut, against which a
+     * rebuild's are read (limit_cut_second_derivatives).
+     */
+    QuadraturePointState uncut_hessian_size;
     /**
      * The boundary faces near a cut, by (active cell index, face): their
      * shape data with the cut windows (cut_boundary_faces), which face_shape
@@ -525,9 +534,18 @@ namespace ember
     /** The stress of @p s's deformation on copies of the points' histories: a force probe that leaves no trace. */
     void
     probe_material(const cell_iterator &cell, const ShapeData<dim> &data, CellState &s) const;
-    /** The force (internal and boundary) at the current displacement, nothing committed. */
+    /** The terms of the force a probe evaluates: all of them, or one at a time (describe_mode). */
+    enum ProbeTerms : unsigned int
+    {
+      probe_material_term = 1,
+      probe_stabilization = 2,
+      probe_hourglass     = 4,
+      probe_boundary      = 8,
+      probe_everything    = 15
+    };
+    /** The force's @p terms (internal and boundary) at the current displacement, nothing committed. */
     void
-    probe_forces(std::array<std::vector<double>, dim> &force);
+    probe_forces(std::array<std::vector<double>, dim> &force, unsigned int terms = probe_everything);
     /**
      * y <- M^-1/2 K M^-1/2 y with K the current stiffness, by a forward
      * difference of probe forces from @p force_here, the probe's force at the
@@ -536,10 +554,33 @@ namespace ember
     void
     apply_scaled_stiffness(std::array<std::vector<double>, dim> &      y,
                            const std::array<std::vector<double>, dim> &force_here,
-                           double                                      h);
-    /** omega_max = sqrt(largest eigenvalue of M^-1 K) by Lanczos iterations. */
+                           double                                      h,
+                           unsigned int                                terms = probe_everything);
+    /** The smallest reference cell size over all ranks (the probes' perturbation scale). */
     double
-    largest_frequency();
+    smallest_cell_size() const;
+    /** Nodal integration: sum over the unknowns of |second derivatives| at point @p q, times h^2. */
+    double
+    hessian_size(const cell_iterator &cell, unsigned int q) const;
+    /** The Rayleigh quotient of each force term on the mass-weighted @p mode, in the order of ProbeTerms. */
+    std::array<double, 4>
+    mode_stiffness_by_term(const std::array<std::vector<double>, dim> &mode);
+    /**
+     * omega_max = sqrt(largest eigenvalue of M^-1 K) by Lanczos iterations;
+     * with locate_stiffest_mode, @p mode gets its Ritz vector (M^1/2 times
+     * the displacement mode, unit length), else it is left alone.
+     */
+    double
+    largest_frequency(std::array<std::vector<double>, dim> *mode = nullptr);
+    /** Where owned unknown @p k peaks and the state there (describe_mode; empty facts if no cell has it). */
+    std::vector<double>
+    facts_at_unknown(unsigned int k) const;
+    /** The body's mean and largest sums of |second derivatives| h^2, for the log. */
+    std::string
+    describe_second_derivatives() const;
+    /** Where the mass-weighted @p mode of @p omega is largest, for the log: point, share, state there, terms. */
+    std::string
+    describe_mode(const std::array<std::vector<double>, dim> &mode, double omega);
     /** Whether a refresh is due: by the sub-steps since the estimate, or by how far the spacing bound has fallen since. */
     bool
     eigenvalue_refresh_due() const;
@@ -655,6 +696,13 @@ namespace ember
      */
     std::unique_ptr<NodalIntegration<dim>>
     rebuild_around_cuts(unsigned int *added = nullptr);
+    /**
+     * Drop the second derivatives at the points near a cut whose sum of
+     * |second derivatives| has grown past largest_hessian_growth times its
+     * uncut value; returns how many points (over all ranks).
+     */
+    unsigned int
+    limit_cut_second_derivatives();
     /** The velocity coefficients of the ghosted unknowns (in the order of relevant_indices). */
     std::array<std::vector<double>, dim>
     relevant_velocity() const;
