@@ -149,9 +149,9 @@ def main():
              f"({cuts_time / max(r['kernel_cuts'] or counts['cut_events'] or 1, 1):.2f} s a cut event) |",
              f"| stable-step estimates (all) | {record['estimates_s']:.0f} s |",
              f"| force evaluations | {record['forces_s']:.0f} s |",
-             f"| sub-steps | {value(r['mechanics_substeps'], '')} |",
-             f"| cut events | {value(r['kernel_cuts'], '')} |",
-             f"| failed points / free particles | {value(r['failed_points'], '')} / {value(r['free_particles'], '')} |",
+             f"| sub-steps | {value(r['mechanics_substeps'], '.0f')} |",
+             f"| cut events | {value(r['kernel_cuts'], '.0f')} |",
+             f"| failed points / free particles | {value(r['failed_points'], '.0f')} / {value(r['free_particles'], '.0f')} |",
              f"| broke off: too thinly covered / folded by the rebuild | {counts['thinly_covered']} / {counts['folded']} |",
              f"| energy balance error, largest / last | {value(r['max_energy_balance_error'], '.2e')} / "
              f"{value(r['energy_balance_error'], '.2e')} |",
