@@ -492,6 +492,18 @@ namespace ember
 
   template <int dim>
   double
+  NodalIntegration<dim>::second_derivative_size(const cell_iterator &cell, const unsigned int q) const
+  {
+    const NodalCell &nodal = cells[cell->active_cell_index()];
+    double           size  = 0;
+    if (nodal.hessians.n_elements() > 0)
+      for (unsigned int i = 0; i < nodal.data.n_dofs(); ++i)
+        size += nodal.hessians(i, q).norm();
+    return size;
+  }
+
+  template <int dim>
+  double
   NodalIntegration<dim>::particle_value(const cell_iterator &cell, const unsigned int i, const unsigned int q) const
   {
     const NodalCell &nodal = cells[cell->active_cell_index()];

@@ -96,14 +96,12 @@ def stiff_estimates(path, count=12):
     places = {}
     for e in estimates:
         place = e["where"].split(")")[0] + ")"
-        if place not in places or e["omega"] > places[place]["omega"]:
-            first = places.get(place, e)
-            places[place] = dict(e, first_us=min(first.get("first_us", e["time_us"]), e["time_us"]),
-                                 last_us=max(first.get("last_us", e["time_us"]), e["time_us"]),
-                                 estimates=first.get("estimates", 0))
-        places[place]["estimates"] += 1
-        places[place]["first_us"] = min(places[place]["first_us"], e["time_us"])
-        places[place]["last_us"] = max(places[place]["last_us"], e["time_us"])
+        row = places.setdefault(place, dict(e, first_us=e["time_us"], last_us=e["time_us"], estimates=0))
+        if e["omega"] > row["omega"]:
+            row.update(omega=e["omega"], time_us=e["time_us"], where=e["where"])
+        row["estimates"] += 1
+        row["first_us"] = min(row["first_us"], e["time_us"])
+        row["last_us"] = max(row["last_us"], e["time_us"])
     return sorted(places.values(), key=lambda e: -e["omega"])[:count], median, len(estimates)
 
 

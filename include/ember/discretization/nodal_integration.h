@@ -141,6 +141,9 @@ namespace ember
      */
     void
     drop_second_derivatives(const cell_iterator &cell, unsigned int q);
+    /** Sum over the cell's unknowns of |second derivatives| (Frobenius) at point @p q of @p cell; 0 when not kept. */
+    double
+    second_derivative_size(const cell_iterator &cell, unsigned int q) const;
     /** The second moment int (x_d - x_I,d)^2 dV of the nodal domain of point @p q of @p cell (any d). */
     double
     moment(const cell_iterator &cell, unsigned int q) const;

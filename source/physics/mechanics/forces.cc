@@ -690,32 +690,28 @@ namespace ember
             if (forced.penalized)
               {
                 const auto &N = face_data.normals[q];
+                // Nitsche's consistency traction P N; with the penalty only
+                // (Weak boundary form) it and the adjoint stay out.
+                dealii::Tensor<1, dim> PN;
+                if (nitsche_consistency)
+                  for (unsigned int c = 0; c < dim; ++c)
+                    for (unsigned int b = 0; b < dim; ++b)
+                      PN[c] += P_mean[c][b] * N[b];
                 // The boundary's displacement error, in the constrained directions.
                 dealii::Tensor<1, dim> error;
                 if (forced.velocity)
                   {
                     for (unsigned int c = 0; c < dim; ++c)
                       if (prescribed_component[c])
-                        error[c] = u_q[c] - face_displacement[forced.slot][q][c];
+                        {
+                          t[c] += PN[c];
+                          error[c] = u_q[c] - face_displacement[forced.slot][q][c];
+                        }
                   }
                 else
-                  error = (u_q * N) * N;
-                // With the penalty only (Weak boundary form), the traction
-                // P N and the adjoint stay out.
-                if (nitsche_consistency)
                   {
-                    dealii::Tensor<1, dim> PN;
-                    for (unsigned int c = 0; c < dim; ++c)
-                      for (unsigned int b = 0; b < dim; ++b)
-                        PN[c] += P_mean[c][b] * N[b];
-                    if (forced.velocity)
-                      {
-                        for (unsigned int c = 0; c < dim; ++c)
-                          if (prescribed_component[c])
-                            t[c] += PN[c];
-                      }
-                    else
-                      t += (PN * N) * N;
+                    t += (PN * N) * N;
+                    error = (u_q * N) * N;
                   }
                 // On the axis the Nitsche terms vanish with 2 pi R: a plain
                 // penalty holds u_r = 0 there.

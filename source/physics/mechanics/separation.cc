@@ -42,17 +42,6 @@ namespace ember
      * every other point near a cut stayed within 0.25-2 times its own.
      */
     constexpr double largest_hessian_growth = 10;
-
-    /** Sum over the unknowns of |second derivatives| (Frobenius) at point @p q of @p hessians. */
-    template <int dim>
-    double
-    hessian_sum(const PointMajorTable<dealii::Tensor<2, dim>> &hessians, const unsigned int n_dofs, const unsigned int q)
-    {
-      double sum = 0;
-      for (unsigned int i = 0; i < n_dofs; ++i)
-        sum += hessians(i, q).norm();
-      return sum;
-    }
   } // namespace
 
   template <int dim>
@@ -79,8 +68,7 @@ namespace ember
         for (const auto &cell : context.domain.triangulation().active_cell_iterators())
           if (cell->is_locally_owned())
             for (unsigned int q = 0; q < nodal->points_per_cell()[cell->active_cell_index()]; ++q)
-              *uncut_hessian_size.at(cell, q) =
-                hessian_sum(*nodal->hessians(cell), nodal->cell(cell).n_dofs(), q);
+              *uncut_hessian_size.at(cell, q) = nodal->second_derivative_size(cell, q);
       }
     context.log << "  mechanics: failed particles cut the kernels (looked for every " << separation_interval
                 << " sub-steps)" << std::endl;
@@ -495,16 +483,12 @@ namespace ember
     unsigned int dropped = 0;
     for (const auto &cell : context.domain.triangulation().active_cell_iterators())
       if (cell->is_locally_owned() && cuts->near(cell->bounding_box()))
-        {
-          const auto *hessians = nodal->hessians(cell);
-          for (unsigned int q = 0; hessians != nullptr && q < nodal->points_per_cell()[cell->active_cell_index()]; ++q)
-            if (hessian_sum(*hessians, nodal->cell(cell).n_dofs(), q) >
-                largest_hessian_growth * *uncut_hessian_size.at(cell, q))
-              {
-                nodal->drop_second_derivatives(cell, q);
-                ++dropped;
-              }
-        }
+        for (unsigned int q = 0; q < nodal->points_per_cell()[cell->active_cell_index()]; ++q)
+          if (nodal->second_derivative_size(cell, q) > largest_hessian_growth * *uncut_hessian_size.at(cell, q))
+            {
+              nodal->drop_second_derivatives(cell, q);
+              ++dropped;
+            }
     return dealii::Utilities::MPI::sum(dropped, context.domain.communicator());
   }
 

@@ -223,12 +223,8 @@ namespace ember
     // copper bar's points).
     if (!nodal_stabilization)
       return 0;
-    const auto   at   = point_supports[cell->active_cell_index()].at_point(q);
-    const double h    = cell_size[cell->active_cell_index()];
-    double       size = 0;
-    for (unsigned int e = 0; e < at.n_hessian; ++e)
-      size += at.hessian[e].norm();
-    return size * h * h;
+    const double h = cell_size[cell->active_cell_index()];
+    return nodal->second_derivative_size(cell, q) * h * h;
   }
 
   template <int dim>
