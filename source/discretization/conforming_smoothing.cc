@@ -240,16 +240,17 @@ namespace ember
     }
 
     /**
-     * Add quadrant point @p q (mapped by @p geometry, with the shapes
-     * @p shapes there) to the sums @p nd of the nodal domain of the particle
-     * at @p site: inside, the measures (and the hoop integrals of a body of
-     * revolution); on a face, the boundary integral of Psi_J N w.
+     * Add quadrant point @p q (mapped by @p geometry, with the shapes there
+     * at point @p at of @p shapes) to the sums @p nd of the nodal domain of
+     * the particle at @p site: inside, the measures (and the hoop integrals
+     * of a body of revolution); on a face, the boundary integral of Psi_J N w.
      */
     template <int dim>
     void
     add_quadrant_point(const QuadrantPoints<dim> &  quadrants,
                        const unsigned int           q,
                        const ShapeData<dim> &       shapes,
+                       const unsigned int           at,
                        const dealii::FEValues<dim> &geometry,
                        const dealii::Point<dim> &   site,
                        const double                 w,
@@ -272,9 +273,9 @@ namespace ember
             nd.second_moment[d] += (x[d] - site[d]) * (x[d] - site[d]) * w * dA;
           if (axisymmetric)
             for (unsigned int i = 0; i < shapes.n_dofs(); ++i)
-              if (shapes.values(i, q) != 0)
+              if (shapes.values(i, at) != 0)
                 {
-                  const double hoop = 2 * M_PI * shapes.values(i, q) * dA;
+                  const double hoop = 2 * M_PI * shapes.values(i, at) * dA;
                   nd.hoop[shapes.dof_indices[i]] += hoop;
                   nd.gradient[shapes.dof_indices[i]][0] -= hoop;
                 }
@@ -284,8 +285,8 @@ namespace ember
       const dealii::Tensor<1, dim> NdA =
         quadrants.weights[q] * det * (dealii::transpose(dealii::invert(J)) * quadrants.normals[q]);
       for (unsigned int i = 0; i < shapes.n_dofs(); ++i)
-        if (shapes.values(i, q) != 0)
-          nd.gradient[shapes.dof_indices[i]] += shapes.values(i, q) * w * NdA;
+        if (shapes.values(i, at) != 0)
+          nd.gradient[shapes.dof_indices[i]] += shapes.values(i, at) * w * NdA;
     }
   } // namespace
 
@@ -325,8 +326,9 @@ namespace ember
     // A nodal domain spans the cells around its vertex, on any rank: the
     // pieces go to the rank holding the particle's point.
     auto nodal_domains = integrate_nodal_domains();
+    // Reported, not thrown: the next attempt takes this one as its layout.
     if (cuts != nullptr)
-      stop_if_uncovered();
+      uncovered_domains = gather_uncovered();
     gather_at_point_owners(nodal_domains, point_rank, domain.communicator());
     std::map<unsigned int, std::vector<double>> measures;
     for (const auto &[I, m] : vertex_measure)
@@ -376,17 +378,27 @@ namespace ember
           if (quadrants.points.empty())
             continue;
           const dealii::Quadrature<dim> quadrature(quadrants.points, quadrants.weights);
-          ShapeData<dim>                shapes;
-          std::vector<unsigned int>     owner; // the particle whose nodal domain holds each point
-          for (const unsigned int corner : quadrants.corner)
-            owner.push_back(at_vertex[corner]);
+          // The basis is needed on the faces (the divergence theorem), and
+          // inside only for the hoop terms of a body of revolution: the
+          // inside points, 8 of a 3d quadrant's 20, need the geometry alone.
+          std::vector<unsigned int>       column(quadrature.size(), dealii::numbers::invalid_unsigned_int);
+          std::vector<dealii::Point<dim>> on_faces;
+          std::vector<unsigned int>       owner; // the particle whose nodal domain holds each point evaluated
+          for (unsigned int q = 0; q < quadrature.size(); ++q)
+            if (domain.axisymmetric() || quadrants.normals[q].norm_square() > 0)
+              {
+                column[q] = on_faces.size();
+                on_faces.push_back(quadrants.points[q]);
+                owner.push_back(at_vertex[quadrants.corner[q]]);
+              }
+          ShapeData<dim> shapes;
           // Far from every cut no window is cut: the segment tests are skipped.
           if (!reinit_or_mark_uncovered(cell,
-                                        quadrature,
+                                        dealii::Quadrature<dim>(on_faces),
                                         shapes,
                                         cuts != nullptr && cuts->near(cell->bounding_box()) ? cuts : nullptr,
                                         owner))
-            continue; // its particles are cut and the integration built again (stop_if_uncovered)
+            continue; // its particles are cut and the integration built again (uncovered_particles)
           dealii::FEValues<dim> geometry(dealii::StaticMappingQ1<dim>::mapping,
                                          q1,
                                          quadrature,
@@ -398,6 +410,7 @@ namespace ember
               add_quadrant_point(quadrants,
                                  q,
                                  shapes,
+                                 column[q],
                                  geometry,
                                  cloud.position(I),
                                  domain.measure_weight(geometry.quadrature_point(q)),

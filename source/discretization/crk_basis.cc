@@ -337,10 +337,13 @@ namespace ember
           }
         // A failed particle reaches no point (not even along a concave
         // boundary, past its own hole), and no window reaches past a failed
-        // particle's nodal domain.
-        if (cuts != nullptr && (cuts->contains(cand[i]) || cuts->blocks(cloud->position(cand[i]), x)))
+        // particle's nodal domain. Only a window that reaches x can be cut
+        // (cut kernels need spherical supports): the segment tests, most of a
+        // 3d rebuild's cost, are left out for the two thirds of a cell's
+        // candidates that lie beyond their support from x.
+        if (cuts != nullptr && nb.distance < nb.support &&
+            (cuts->contains(cand[i]) || cuts->blocks(cloud->position(cand[i]), x)))
           nb.distance = 2 * nb.support;
-
       }
   }
 

@@ -430,17 +430,31 @@ namespace ember
   }
 
   template <int dim>
-  void
-  NodalIntegration<dim>::stop_if_uncovered() const
+  std::vector<unsigned int>
+  NodalIntegration<dim>::gather_uncovered() const
   {
-    std::vector<unsigned int> all;
+    std::vector<unsigned int>       all;
     const std::vector<unsigned int> mine(uncovered.begin(), uncovered.end());
     for (const auto &theirs : dealii::Utilities::MPI::all_gather(domain.communicator(), mine))
       all.insert(all.end(), theirs.begin(), theirs.end());
     std::sort(all.begin(), all.end());
     all.erase(std::unique(all.begin(), all.end()), all.end());
-    if (!all.empty())
+    return all;
+  }
+
+  template <int dim>
+  void
+  NodalIntegration<dim>::stop_if_uncovered() const
+  {
+    if (const auto all = gather_uncovered(); !all.empty())
       throw UncoveredParticles(all);
+  }
+
+  template <int dim>
+  const std::vector<unsigned int> &
+  NodalIntegration<dim>::uncovered_particles() const
+  {
+    return uncovered_domains;
   }
 
   UncoveredParticles::UncoveredParticles(std::vector<unsigned int> uncovered)

@@ -108,6 +108,13 @@ namespace ember
      * the smoothed rows of the particles whose nodal domains no cut made
      * since @p layout can reach are taken from it, not integrated again
      * (they would come out the same, bit for bit).
+     *
+     * Near the cuts, a particle whose own point too few particles cover
+     * throws UncoveredParticles. One whose nodal domain has such points is
+     * only reported (uncovered_particles()): the integration is built all
+     * the same, wrong around those particles, and only good as the @p layout
+     * of the next attempt once they are cut, which then integrates just
+     * what their cuts reach instead of all that the earlier cuts did.
      */
     NodalIntegration(const CRKBasis<dim> &    basis,
                      const ShapeCache<dim> &  gauss,
@@ -164,6 +171,13 @@ namespace ember
      */
     void
     spread_to_cell_quadrature(const QuadraturePointState &at_points, QuadraturePointState &at_gauss) const;
+    /**
+     * The particles whose nodal domains too few particles cover past the
+     * cuts, the same on every rank; while there are any, this integration
+     * must not be used but as the layout of the next.
+     */
+    const std::vector<unsigned int> &
+    uncovered_particles() const;
     /** One line for the log: points, cells without a point, the size of the correction. */
     std::string
     description() const;
@@ -257,6 +271,9 @@ namespace ember
                              ShapeData<dim> &                  shapes,
                              const KernelCuts<dim> *           near_cuts,
                              const std::vector<unsigned int> & owner);
+    /** Collective: the uncovered particles every rank found, sorted. */
+    std::vector<unsigned int>
+    gather_uncovered() const;
     /** Collective: throw UncoveredParticles if any rank found some. */
     void
     stop_if_uncovered() const;
@@ -297,6 +314,8 @@ namespace ember
     std::set<unsigned int> kept_rows;
     /** The particles of points that too few particles cover (this rank's, while building). */
     std::set<unsigned int> uncovered;
+    /** gather_uncovered() after the nodal domains' integration. */
+    std::vector<unsigned int> uncovered_domains;
     /** The largest |xi_J| h_J: the correction against a gradient's size. */
     double largest_correction = 0;
   };

@@ -107,6 +107,26 @@ namespace ember
                         Integer(1),
                         "With cut kernels: sub-steps between looks for newly failed particles (each look "
                         "that finds some rebuilds the nodal integration).");
+      // The cut rebuild's safeguards; doc/mechanics.md, "Failure and separation", gives the
+      // runs their defaults rest on.
+      prm.declare_entry("Cut correction limit",
+                        "5",
+                        Double(1),
+                        "With cut kernels: the largest principal stretch a rebuild may give a point's cut "
+                        "correction K (F = F_uncut K keeps what the material sees). Past it the point is "
+                        "nearly folded, its stiffness grows as |K|^2, and its particle breaks off.");
+      prm.declare_entry("Cut second derivative limit",
+                        "10",
+                        Double(1),
+                        "With cut kernels and natural stabilization: a point whose sum of |second "
+                        "derivatives| a rebuild makes more than this many times its uncut one drops the "
+                        "stabilization (the cut basis's differences are no second derivatives there).");
+      prm.declare_entry("Cut face Lebesgue limit",
+                        "3",
+                        Double(1),
+                        "With cut kernels: a boundary face point whose cut shape functions' Lebesgue "
+                        "constant (sum |Psi_I|, at least 1) exceeds this reaches nothing: its support "
+                        "extrapolates, and a rebuild would move it without motion of the body.");
     }
 
     /** The terms of weakly imposed velocity and symmetry boundaries. */

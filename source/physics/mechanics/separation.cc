@@ -31,17 +31,12 @@ namespace ember
 {
   namespace
   {
-    /**
-     * How far a point's second derivatives may grow past their uncut size
-     * before the stabilization there is dropped. They are differences of
-     * the cut basis's gradients over 1e-4 h; where the cut leaves the point
-     * a nearly degenerate support, the difference is no second derivative:
-     * in the 3d bar at 1000 m/s with cuts, one point on the bar's surface
-     * reached 700 times its uncut size at 6.65 us, and its stabilization
-     * alone set omega_max to 1.24e10 1/s, 25 times the run's median, while
-     * every other point near a cut stayed within 0.25-2 times its own.
-     */
-    constexpr double largest_hessian_growth = 10;
+    /** The largest principal stretch of @p K. */
+    double
+    largest_stretch(const dealii::Tensor<2, 3> &K)
+    {
+      return std::sqrt(dealii::eigenvalues(dealii::symmetrize(dealii::transpose(K) * K))[0]);
+    }
   } // namespace
 
   template <int dim>
@@ -52,8 +47,15 @@ namespace ember
     separation_interval   = context.scene.get_integer("Mechanics/Separation interval");
     if (context.scene.get(key) == "none")
       return;
+    // The safeguards' defaults and what they rest on: doc/mechanics.md, "Failure and separation".
+    cut_limits.correction_stretch = context.scene.get_double("Mechanics/Cut correction limit");
+    cut_limits.hessian_growth     = context.scene.get_double("Mechanics/Cut second derivative limit");
+    cut_limits.face_lebesgue      = context.scene.get_double("Mechanics/Cut face Lebesgue limit");
     if (!nodal || context.scene.get("Discretization/CRK/Integration") != "scni")
       context.scene.fail(key, "cut kernels need Discretization/Method = crk with Discretization/CRK/Integration = scni");
+    // A cut marks a window by its distance, which a tensor-product window does not read.
+    if (context.scene.get("Discretization/CRK/Support shape") != "spherical")
+      context.scene.fail(key, "cut kernels need Discretization/CRK/Support shape = spherical");
     if (!materials->any_damage())
       context.scene.fail(key, "cut kernels cut failed particles: choose a failure law (Material/Failure/Model)");
     const auto &crk = dynamic_cast<const CRKBasis<dim> &>(basis());
@@ -137,17 +139,6 @@ namespace ember
       const double h = cloud.spacing(I);
       return dealii::determinant(scatter) > 1e-1 * std::pow(h * h, dim);
     }
-
-    /**
-     * The largest Lebesgue constant (sum of |N_I|) a cut face point may have.
-     * Beyond it the cuts leave the point a support to one side, which
-     * extrapolates: a rebuild then moves the point by that many times the
-     * coefficients' differences, with no motion of the body, and a wall or
-     * penalty spring there releases energy nothing put in. In the 3d bar at
-     * 1000 m/s with cuts, by 8 us about 22000 cut face points had 1-2, 1222
-     * had 2-3, 12 had 3-4; one at 25 put 263 J into the body in one cut.
-     */
-    constexpr double largest_face_lebesgue = 3;
   } // namespace
 
   template <int dim>
@@ -170,12 +161,13 @@ namespace ember
     const auto                                 before  = rebuild_around_cuts(&added);
     refit_coefficients(*before);
     std::vector<dealii::Tensor<2, 3>> F_new = kinematic_gradients();
-    while (const unsigned int folded = break_off_folded(F_new))
+    while (const unsigned int folded = break_off_folded(F_old, F_new))
       {
         // Each round refits from the integration before the cut, so the
         // displacement stays the one the run had.
         context.log << "  mechanics: t = " << time_now << " s: " << folded
-                    << " particles whose points the rebuilt kinematics fold break off" << std::endl;
+                    << " particles whose points the rebuilt kinematics fold (or nearly: a cut correction stretching past "
+                    << cut_limits.correction_stretch << ") break off" << std::endl;
         added += folded + break_off_isolated();
         u = u_uncut;
         v = v_uncut;
@@ -188,7 +180,7 @@ namespace ember
     if (const unsigned int extrapolating = cut_boundary_faces())
       context.log << "  mechanics: t = " << time_now << " s: " << extrapolating
                   << " boundary face points whose cut support extrapolates (Lebesgue constant above "
-                  << largest_face_lebesgue << ") reach nothing" << std::endl;
+                  << cut_limits.face_lebesgue << ") reach nothing" << std::endl;
     if (nodal_stabilization)
       rebase_stabilization();
     // The cut supports change the highest frequency: the stable step is re-estimated.
@@ -236,13 +228,15 @@ namespace ember
 
   template <int dim>
   unsigned int
-  Mechanics<dim>::break_off_folded(const std::vector<dealii::Tensor<2, 3>> &F_new)
+  Mechanics<dim>::break_off_folded(const std::vector<dealii::Tensor<2, 3>> &F_old,
+                                   const std::vector<dealii::Tensor<2, 3>> &F_new)
   {
     // The rebuilt shape functions give a point near the cut a new F; the
     // correction K = F_new^-1 F_old K_old keeps what the material sees, but
     // where F_new is folded the point has lost the support that kept its
     // motion admissible, and any further motion inverts it: its particle
-    // breaks off, as a too thinly covered one does.
+    // breaks off, as a too thinly covered one does. Nearly folded, K is so
+    // large that the point's stiffness alone sets the stable step.
     std::set<unsigned int> folded;
     std::size_t            p = 0;
     for (const auto &cell : context.domain.triangulation().active_cell_iterators())
@@ -250,7 +244,10 @@ namespace ember
         for (unsigned int q = 0; q < cell_shape(cell).n_points(); ++q, ++p)
           {
             const unsigned int I = nodal->particle(cell, q);
-            if (!cuts->contains(I) && !(dealii::determinant(F_new[p]) > 0))
+            if (cuts->contains(I))
+              continue;
+            if (!(dealii::determinant(F_new[p]) > 0) ||
+                !(largest_stretch(dealii::invert(F_new[p]) * F_old[p] * correction(cell, q)) <= cut_limits.correction_stretch))
               folded.insert(I);
           }
     return cut_nodal_domains(
@@ -319,7 +316,7 @@ namespace ember
                 for (unsigned int i = 0; i < data.n_dofs(); ++i)
                   lebesgue += std::abs(at.values(i, r));
                 // An extrapolating point reaches nothing, as a point in a hole.
-                const bool reaches = lebesgue <= largest_face_lebesgue;
+                const bool reaches = lebesgue <= cut_limits.face_lebesgue;
                 extrapolating += reaches ? 0 : 1;
                 for (unsigned int i = 0; i < data.n_dofs(); ++i)
                   {
@@ -432,46 +429,63 @@ namespace ember
     // boundary faces' indices into it and the ghosted vectors stay valid.
     // The old one stays in place while the new is built: a particle with
     // points of its nodal domain that too few particles cover past the cuts
-    // (sees_enough_particles looks at the particle only) breaks off, found
-    // by its place in the old one, and the new is built again.
+    // (sees_enough_particles looks at the particle only) breaks off, and the
+    // new is built again, with the attempt that found it as the layout, so
+    // that only what its cut reaches is integrated again (in the 3d bar
+    // at 1000 m/s, 164 of 190 cut events needed such a second attempt).
     const auto &                           crk = dynamic_cast<const CRKBasis<dim> &>(basis());
-    std::unique_ptr<NodalIntegration<dim>> rebuilt;
+    std::unique_ptr<NodalIntegration<dim>> rebuilt, attempt;
     while (!rebuilt)
-      try
-        {
-          rebuilt = std::make_unique<NodalIntegration<dim>>(crk,
-                                                            context.discretization.shapes(),
-                                                            context.domain,
-                                                            cells_needing_points,
-                                                            NodalIntegration<dim>::Rule::conforming,
-                                                            nodal_stabilization,
-                                                            cuts.get(),
-                                                            nodal.get());
-        }
-      catch (const UncoveredParticles &e)
-        {
-          if (added == nullptr) // a checkpoint's cuts are those its run rebuilt with
-            throw;
-          const std::set<unsigned int> uncovered(e.particles.begin(), e.particles.end());
-          const unsigned int           broken = cut_nodal_domains([&](const cell_iterator &, unsigned int, const unsigned int I) {
-            return uncovered.count(I) > 0;
-          });
-          if (broken == 0) // each rebuild must cut more, or it would repeat itself
-            throw RunError(std::string("mechanics: ") + e.what() + ", but none of them could be cut");
-          context.log << "  mechanics: t = " << time_now << " s: " << broken
-                      << " particles whose nodal domains the cuts leave too thinly covered break off" << std::endl;
-          *added += broken + break_off_isolated();
-        }
+      {
+        std::vector<unsigned int> uncovered;
+        try
+          {
+            auto built = std::make_unique<NodalIntegration<dim>>(crk,
+                                                                 context.discretization.shapes(),
+                                                                 context.domain,
+                                                                 cells_needing_points,
+                                                                 NodalIntegration<dim>::Rule::conforming,
+                                                                 nodal_stabilization,
+                                                                 cuts.get(),
+                                                                 attempt ? attempt.get() : nodal.get());
+            uncovered = built->uncovered_particles();
+            (uncovered.empty() ? rebuilt : attempt) = std::move(built);
+          }
+        catch (const UncoveredParticles &e) // a particle's own point: the layout stays
+          {
+            uncovered = e.particles;
+          }
+        if (!uncovered.empty())
+          break_off_uncovered(uncovered, added);
+      }
     auto before = std::move(nodal);
     nodal       = std::move(rebuilt);
     if (const unsigned int dropped = limit_cut_second_derivatives())
       context.log << "  mechanics: t = " << time_now << " s: " << dropped
-                  << " points near the cuts whose second derivatives grew past " << largest_hessian_growth
+                  << " points near the cuts whose second derivatives grew past " << cut_limits.hessian_growth
                   << " times their uncut size drop the stabilization" << std::endl;
     index_cell_unknowns();
     if (piece_contact)
       piece_contact->set_pieces(piece_labels().first);
     return before;
+  }
+
+  template <int dim>
+  void
+  Mechanics<dim>::break_off_uncovered(const std::vector<unsigned int> &uncovered, unsigned int *added)
+  {
+    const std::string what = UncoveredParticles(uncovered).what();
+    if (added == nullptr) // a checkpoint's cuts are those its run rebuilt with
+      throw RunError(what);
+    const std::set<unsigned int> chosen(uncovered.begin(), uncovered.end());
+    const unsigned int           broken = cut_nodal_domains([&](const cell_iterator &, unsigned int, const unsigned int I) {
+      return chosen.count(I) > 0;
+    });
+    if (broken == 0) // each rebuild must cut more, or it would repeat itself
+      throw RunError("mechanics: " + what + ", but none of them could be cut");
+    context.log << "  mechanics: t = " << time_now << " s: " << broken
+                << " particles whose nodal domains the cuts leave too thinly covered break off" << std::endl;
+    *added += broken + break_off_isolated();
   }
 
   template <int dim>
@@ -484,7 +498,7 @@ namespace ember
     for (const auto &cell : context.domain.triangulation().active_cell_iterators())
       if (cell->is_locally_owned() && cuts->near(cell->bounding_box()))
         for (unsigned int q = 0; q < nodal->points_per_cell()[cell->active_cell_index()]; ++q)
-          if (nodal->second_derivative_size(cell, q) > largest_hessian_growth * *uncut_hessian_size.at(cell, q))
+          if (nodal->second_derivative_size(cell, q) > cut_limits.hessian_growth * *uncut_hessian_size.at(cell, q))
             {
               nodal->drop_second_derivatives(cell, q);
               ++dropped;
@@ -810,11 +824,13 @@ namespace ember
   template void Mechanics<dim>::rebase_stabilization();                     \
   template void Mechanics<dim>::refit_coefficients(const NodalIntegration<dim> &); \
   template std::unique_ptr<NodalIntegration<dim>> Mechanics<dim>::rebuild_around_cuts(unsigned int *); \
+  template void Mechanics<dim>::break_off_uncovered(const std::vector<unsigned int> &, unsigned int *); \
   template unsigned int Mechanics<dim>::limit_cut_second_derivatives();      \
   template unsigned int Mechanics<dim>::cut_nodal_domains(                  \
     const std::function<bool(const cell_iterator &, unsigned int, unsigned int)> &); \
   template unsigned int Mechanics<dim>::break_off_isolated();               \
-  template unsigned int Mechanics<dim>::break_off_folded(const std::vector<dealii::Tensor<2, 3>> &);  \
+  template unsigned int Mechanics<dim>::break_off_folded(const std::vector<dealii::Tensor<2, 3>> &,   \
+                                                         const std::vector<dealii::Tensor<2, 3>> &);  \
   template unsigned int Mechanics<dim>::cut_boundary_faces();                       \
   template std::array<std::vector<double>, dim> Mechanics<dim>::relevant_velocity() const; \
   template std::vector<dealii::Tensor<2, 3>> Mechanics<dim>::kinematic_gradients(); \

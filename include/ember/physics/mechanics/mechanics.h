@@ -218,6 +218,16 @@ namespace ember
     std::unique_ptr<KernelCuts<dim>> cuts;
     /** Sub-steps between looks for newly failed particles, and since the last look. */
     unsigned int separation_interval = 0, substeps_since_separation = 0;
+    /** The cut rebuild's safeguards (Mechanics/Cut ... limit; doc/mechanics.md, "Failure and separation"). */
+    struct CutLimits
+    {
+      /** The largest principal stretch of a point's cut correction K before its particle breaks off. */
+      double correction_stretch = 5;
+      /** How many times its uncut size a point's sum of |second derivatives| may reach before the stabilization drops there. */
+      double hessian_growth = 10;
+      /** The largest Lebesgue constant (sum |Psi_I|) of a cut boundary face point that still reaches its unknowns. */
+      double face_lebesgue = 3;
+    } cut_limits;
     /** Contact between pieces (Mechanics/Piece contact = penalty); null otherwise. */
     std::unique_ptr<PieceContact<dim>> piece_contact;
     /** How often the kernels were cut (the time it took: the timer "mechanics: kernel cuts"). */
@@ -674,11 +684,12 @@ namespace ember
     break_off_isolated();
     /**
      * Cut the particles whose points the rebuilt kinematics fold (det F <= 0
-     * in @p F_new, point after point as kinematic_gradients() gives them);
-     * returns how many.
+     * in @p F_new, point after point as kinematic_gradients() gives them) or
+     * nearly fold: the cut correction F_new^-1 F_old K would stretch by more
+     * than cut_limits.correction_stretch. Returns how many.
      */
     unsigned int
-    break_off_folded(const std::vector<dealii::Tensor<2, 3>> &F_new);
+    break_off_folded(const std::vector<dealii::Tensor<2, 3>> &F_old, const std::vector<dealii::Tensor<2, 3>> &F_new);
     /**
      * The shape data of the boundary faces with force terms near a cut,
      * evaluated again with the cut windows, so that the wall and symmetry
@@ -697,8 +708,15 @@ namespace ember
     std::unique_ptr<NodalIntegration<dim>>
     rebuild_around_cuts(unsigned int *added = nullptr);
     /**
+     * Cut the @p uncovered particles (those the nodal integration found too
+     * thinly covered past the cuts) and any they isolate, counted in
+     * @p added; without @p added (a checkpoint's cuts) that is an error.
+     */
+    void
+    break_off_uncovered(const std::vector<unsigned int> &uncovered, unsigned int *added);
+    /**
      * Drop the second derivatives at the points near a cut whose sum of
-     * |second derivatives| has grown past largest_hessian_growth times its
+     * |second derivatives| has grown past cut_limits.hessian_growth times its
      * uncut value; returns how many points (over all ranks).
      */
     unsigned int
