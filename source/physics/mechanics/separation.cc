@@ -431,8 +431,9 @@ namespace ember
     // points of its nodal domain that too few particles cover past the cuts
     // (sees_enough_particles looks at the particle only) breaks off, and the
     // new is built again, with the attempt that found it as the layout, so
-    // that only what its cut reaches is integrated again (in the 3d bar
-    // at 1000 m/s, 164 of 190 cut events needed such a second attempt).
+    // that only what its cut reaches is integrated again. In the 3d bar at
+    // 1000 m/s, 158 of 173 cut events needed such a second attempt; it saves
+    // little, as those particles sit beside the cuts that left them thin.
     const auto &                           crk = dynamic_cast<const CRKBasis<dim> &>(basis());
     std::unique_ptr<NodalIntegration<dim>> rebuilt, attempt;
     while (!rebuilt)
