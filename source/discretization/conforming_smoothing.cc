@@ -394,7 +394,7 @@ namespace ember
           ShapeData<dim> shapes;
           // Far from every cut no window is cut: the segment tests are skipped.
           if (!reinit_or_mark_uncovered(cell,
-                                        dealii::Quadrature<dim>(on_faces),
+                                        dealii::Quadrature<dim>(on_faces, std::vector<double>(on_faces.size(), 1.0)),
                                         shapes,
                                         cuts != nullptr && cuts->near(cell->bounding_box()) ? cuts : nullptr,
                                         owner))

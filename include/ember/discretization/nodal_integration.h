@@ -40,11 +40,13 @@ namespace ember
   sum_over_ranks(const CRKBasis<dim> &basis, MPI_Comm comm, std::map<unsigned int, std::vector<double>> &values);
 
   /**
-   * Thrown by a NodalIntegration built with kernel cuts when points of the
-   * nodal domains (or their second derivatives' difference points) of
-   * @p particles are covered by too few particles seen past the cuts for a
-   * linear reproduction. Collective: every rank throws it with the same
-   * particles, which must be cut too before the integration is built again.
+   * Thrown by a NodalIntegration built with kernel cuts when the points of
+   * @p particles (or their second derivatives' difference points) are
+   * covered by too few particles seen past the cuts for a linear
+   * reproduction; particles whose nodal domains have such points are
+   * reported instead (NodalIntegration::uncovered_particles()). Collective:
+   * every rank throws it with the same particles, which must be cut too
+   * before the integration is built again.
    */
   class UncoveredParticles : public RunError
   {

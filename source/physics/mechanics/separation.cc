@@ -161,13 +161,15 @@ namespace ember
     const auto                                 before  = rebuild_around_cuts(&added);
     refit_coefficients(*before);
     std::vector<dealii::Tensor<2, 3>> F_new = kinematic_gradients();
-    while (const unsigned int folded = break_off_folded(F_old, F_new))
+    unsigned int nearly_folded = 0;
+    while (const unsigned int folded = break_off_folded(F_old, F_new, nearly_folded))
       {
         // Each round refits from the integration before the cut, so the
         // displacement stays the one the run had.
         context.log << "  mechanics: t = " << time_now << " s: " << folded
-                    << " particles whose points the rebuilt kinematics fold (or nearly: a cut correction stretching past "
-                    << cut_limits.correction_stretch << ") break off" << std::endl;
+                    << " particles whose points the rebuilt kinematics fold (" << nearly_folded
+                    << " of them nearly: a cut correction stretching past " << cut_limits.correction_stretch
+                    << ") break off" << std::endl;
         added += folded + break_off_isolated();
         u = u_uncut;
         v = v_uncut;
@@ -229,27 +231,36 @@ namespace ember
   template <int dim>
   unsigned int
   Mechanics<dim>::break_off_folded(const std::vector<dealii::Tensor<2, 3>> &F_old,
-                                   const std::vector<dealii::Tensor<2, 3>> &F_new)
+                                   const std::vector<dealii::Tensor<2, 3>> &F_new,
+                                   unsigned int &                           nearly_folded)
   {
     // The rebuilt shape functions give a point near the cut a new F; the
     // correction K = F_new^-1 F_old K_old keeps what the material sees, but
     // where F_new is folded the point has lost the support that kept its
     // motion admissible, and any further motion inverts it: its particle
     // breaks off, as a too thinly covered one does. Nearly folded, K is so
-    // large that the point's stiffness alone sets the stable step.
-    std::set<unsigned int> folded;
+    // large that the point's stiffness alone sets the stable step. A point
+    // the rebuild left as it was (its F the same, to the bit) is not judged:
+    // a limit lowered on resuming must not break off what no cut reached.
+    std::set<unsigned int> folded, nearly;
     std::size_t            p = 0;
     for (const auto &cell : context.domain.triangulation().active_cell_iterators())
       if (cell->is_locally_owned())
         for (unsigned int q = 0; q < cell_shape(cell).n_points(); ++q, ++p)
           {
             const unsigned int I = nodal->particle(cell, q);
-            if (cuts->contains(I))
+            if (cuts->contains(I) || F_new[p] == F_old[p])
               continue;
-            if (!(dealii::determinant(F_new[p]) > 0) ||
-                !(largest_stretch(dealii::invert(F_new[p]) * F_old[p] * correction(cell, q)) <= cut_limits.correction_stretch))
+            if (!(dealii::determinant(F_new[p]) > 0))
               folded.insert(I);
+            else if (!(largest_stretch(dealii::invert(F_new[p]) * F_old[p] * correction(cell, q)) <=
+                       cut_limits.correction_stretch))
+              nearly.insert(I);
           }
+    for (const unsigned int I : folded)
+      nearly.erase(I);
+    nearly_folded = dealii::Utilities::MPI::sum(static_cast<unsigned int>(nearly.size()), context.domain.communicator());
+    folded.insert(nearly.begin(), nearly.end());
     return cut_nodal_domains(
       [&](const cell_iterator &, unsigned int, const unsigned int I) { return folded.count(I) > 0; });
   }
@@ -459,6 +470,7 @@ namespace ember
         if (!uncovered.empty())
           break_off_uncovered(uncovered, added);
       }
+    attempt.reset();
     auto before = std::move(nodal);
     nodal       = std::move(rebuilt);
     if (const unsigned int dropped = limit_cut_second_derivatives())
@@ -831,7 +843,8 @@ namespace ember
     const std::function<bool(const cell_iterator &, unsigned int, unsigned int)> &); \
   template unsigned int Mechanics<dim>::break_off_isolated();               \
   template unsigned int Mechanics<dim>::break_off_folded(const std::vector<dealii::Tensor<2, 3>> &,   \
-                                                         const std::vector<dealii::Tensor<2, 3>> &);  \
+                                                         const std::vector<dealii::Tensor<2, 3>> &,   \
+                                                         unsigned int &);                             \
   template unsigned int Mechanics<dim>::cut_boundary_faces();                       \
   template std::array<std::vector<double>, dim> Mechanics<dim>::relevant_velocity() const; \
   template std::vector<dealii::Tensor<2, 3>> Mechanics<dim>::kinematic_gradients(); \

@@ -686,10 +686,13 @@ namespace ember
      * Cut the particles whose points the rebuilt kinematics fold (det F <= 0
      * in @p F_new, point after point as kinematic_gradients() gives them) or
      * nearly fold: the cut correction F_new^-1 F_old K would stretch by more
-     * than cut_limits.correction_stretch. Returns how many.
+     * than cut_limits.correction_stretch. Returns how many broke off,
+     * @p nearly_folded how many of them for a near fold.
      */
     unsigned int
-    break_off_folded(const std::vector<dealii::Tensor<2, 3>> &F_old, const std::vector<dealii::Tensor<2, 3>> &F_new);
+    break_off_folded(const std::vector<dealii::Tensor<2, 3>> &F_old,
+                     const std::vector<dealii::Tensor<2, 3>> &F_new,
+                     unsigned int &                           nearly_folded);
     /**
      * The shape data of the boundary faces with force terms near a cut,
      * evaluated again with the cut windows, so that the wall and symmetry
