@@ -58,6 +58,12 @@ namespace ember
   template double
   smallest_principal_stretch<3>(const dealii::Tensor<2, 3> &);
 
+  double
+  largest_principal_stretch(const dealii::Tensor<2, 3> &K)
+  {
+    return std::sqrt(dealii::eigenvalues(dealii::symmetrize(dealii::transpose(K) * K))[0]);
+  }
+
   namespace
   {
     /** x^(1/m) for m = 2 or 3, without the cost of pow. */

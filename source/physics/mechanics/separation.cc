@@ -17,6 +17,7 @@
 #include <ember/discretization/kernel_cuts.h>
 #include <ember/discretization/nodal_integration.h>
 #include <ember/geometry/domain.h>
+#include <ember/physics/mechanics/kinematics.h>
 #include <ember/physics/mechanics/mechanics.h>
 #include <ember/physics/mechanics/piece_contact.h>
 #include <ember/rk/particle_cloud.h>
@@ -29,16 +30,6 @@
 
 namespace ember
 {
-  namespace
-  {
-    /** The largest principal stretch of @p K. */
-    double
-    largest_stretch(const dealii::Tensor<2, 3> &K)
-    {
-      return std::sqrt(dealii::eigenvalues(dealii::symmetrize(dealii::transpose(K) * K))[0]);
-    }
-  } // namespace
-
   template <int dim>
   void
   Mechanics<dim>::setup_separation()
@@ -253,7 +244,7 @@ namespace ember
               continue;
             if (!(dealii::determinant(F_new[p]) > 0))
               folded.insert(I);
-            else if (!(largest_stretch(dealii::invert(F_new[p]) * F_old[p] * correction(cell, q)) <=
+            else if (!(largest_principal_stretch(dealii::invert(F_new[p]) * F_old[p] * correction(cell, q)) <=
                        cut_limits.correction_stretch))
               nearly.insert(I);
           }

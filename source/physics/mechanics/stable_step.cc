@@ -13,6 +13,7 @@
 #include <ember/discretization/kernel_cuts.h>
 #include <ember/discretization/nodal_integration.h>
 #include <ember/geometry/domain.h>
+#include <ember/physics/mechanics/kinematics.h>
 #include <ember/physics/mechanics/mechanics.h>
 
 #include <algorithm>
@@ -383,7 +384,7 @@ namespace ember
     facts[dim + 1] = points.at(at_cell, at_q).equivalent_plastic_strain;
     facts[dim + 2] = forced_faces[at_cell->active_cell_index()].empty() ? 0 : 1;
     facts[dim + 3] = cuts && cuts->near(at_cell->bounding_box()) ? 1 : 0;
-    facts[dim + 4] = std::sqrt(dealii::eigenvalues(dealii::symmetrize(dealii::transpose(K) * K))[0]);
+    facts[dim + 4] = largest_principal_stretch(K);
     facts[dim + 5] = hessian_size(at_cell, at_q);
     return facts;
   }

@@ -57,6 +57,13 @@ namespace ember
   smallest_principal_stretch(const dealii::Tensor<2, 3> &F);
 
   /**
+   * The largest principal stretch of @p K (all three directions): the square
+   * root of the largest eigenvalue of K^T K. The cut correction's size.
+   */
+  double
+  largest_principal_stretch(const dealii::Tensor<2, 3> &K);
+
+  /**
    * The mean-dilatation (F-bar) treatment of volumetric locking over one cell
    * (de Souza Neto, Peric, Dutko & Owen, Int. J. Solids Struct. 33 (1996)
    * 3277, with the volume average of J in place of its centre value, the
