@@ -7,8 +7,12 @@ Issue 13 asks for 1000 m/s to 40 us with the energy account within 2%. This bar 
 every few tens of ns after 5 us, and every cut rebuilds the nodal integration around it, so the
 rebuild's cost decides how far a run can go (doc/mechanics.md, "Failure and separation").
 
+The test, and so this study, holds every particle against the wall and the symmetry planes
+(Mechanics/Particle contact); without it, material flowed through the wall from about 6 us
+(doc/mechanics.md, "Failure and separation"; particles_behind_wall.py counts it).
+
 Usage: verification/taylor_bar_3d_cuts/run.py [--build build] [--end 10e-6] [--tabulate-only]
-A run to 10 us takes about half an hour on one rank here. Writes results.md and results.json
+A run to 15 us took 47 minutes on one rank here (2026-12-22). Writes results.md and results.json
 beside this script; the run stays in <build>/verification/taylor_bar_3d_cuts.
 """
 import argparse
@@ -129,7 +133,8 @@ def main():
               "results": {k: results.get(k) for k in
                           ["mechanics_substeps", "max_energy_balance_error", "energy_balance_error", "kernel_cuts",
                            "failed_points", "free_particles", "final_length", "mushroom_radius",
-                           "max_point_temperature", "max_plastic_strain"]},
+                           "max_point_temperature", "max_plastic_strain", "particle_contact_penetration",
+                           "particles_behind_planes_by_0.1h"]},
               "log": {k: v for k, v in counts.items() if k != "lanczos_iterations"},
               "stiffest_estimates": stiffest, "median_omega": median_omega,
               "series": series}
@@ -155,7 +160,10 @@ def main():
              f"{value(r['energy_balance_error'], '.2e')} |",
              f"| final length / mushroom radius | {value(r['final_length'], '.2f', 1e3)} mm / "
              f"{value(r['mushroom_radius'], '.2f', 1e3)} mm |",
-             f"| largest point temperature | {value(r['max_point_temperature'], '.0f')} K |", "",
+             f"| largest point temperature | {value(r['max_point_temperature'], '.0f')} K |",
+             f"| particles behind the wall or a symmetry plane by more than 0.1 h at the end / the deepest "
+             f"penetration over the run (h = mean cell size) | {value(r['particles_behind_planes_by_0.1h'], '.0f')} / "
+             f"{value(r['particle_contact_penetration'], '.2f')} h |", "",
              "The energy account (J): kinetic, stored and dissipated against the initial kinetic energy",
              "plus the work the boundary terms (symmetry penalties, the wall) did on the body.", "",
              "| t (us) | kinetic | stored | dissipated | boundary work | energy balance error | sub-steps |",

@@ -116,20 +116,27 @@ namespace ember
   }
 
   template <int dim>
-  void
-  Mechanics<dim>::find_held_unknowns()
+  std::array<std::vector<double>, dim>
+  Mechanics<dim>::owned_unknown_positions() const
   {
-    const MPI_Comm comm    = context.domain.communicator();
-    const auto     axis_of = symmetry_axes();
-
     std::array<std::vector<double>, dim> X;
     for (unsigned int d = 0; d < dim; ++d)
       {
-        dealii::PETScWrappers::MPI::Vector node_position(basis().locally_owned_dofs(), comm);
+        dealii::PETScWrappers::MPI::Vector node_position(basis().locally_owned_dofs(), context.domain.communicator());
         basis().interpolate(Coordinate<dim>(d), node_position);
         X[d].resize(owned_indices.size());
         node_position.extract_subvector_to(owned_indices, X[d]);
       }
+    return X;
+  }
+
+  template <int dim>
+  void
+  Mechanics<dim>::find_held_unknowns()
+  {
+    const auto axis_of = symmetry_axes();
+
+    const std::array<std::vector<double>, dim> X = owned_unknown_positions();
 
     held.clear();
     const dealii::Functions::ZeroFunction<dim> zero;
@@ -223,6 +230,7 @@ namespace ember
 #define EMBER_INSTANTIATE_BOUNDARIES(dim)                                                          \
   template void                                      Mechanics<dim>::assemble_lumped_mass();       \
   template std::map<dealii::types::boundary_id, int> Mechanics<dim>::symmetry_axes() const;        \
+  template std::array<std::vector<double>, dim>      Mechanics<dim>::owned_unknown_positions() const; \
   template void                                      Mechanics<dim>::find_held_unknowns();         \
   template void                                      Mechanics<dim>::impose_held_velocities(double); \
   template void                                      Mechanics<dim>::allocate_penalty_faces();       \

@@ -5,6 +5,7 @@
 #include <ember/discretization/nodal_integration.h>
 #include <ember/io/state_archive.h>
 #include <ember/physics/mechanics/mechanics.h>
+#include <ember/physics/mechanics/particle_plane_contact.h>
 
 #include <algorithm>
 #include <array>
@@ -82,6 +83,8 @@ namespace ember
     archive.put_count(key + "eigenvalue estimates", n_eigenvalue_estimates);
     archive.put_count(key + "substeps since estimate", substeps_since_estimate);
     archive.put_value(key + "initial energy", energy.initial_total);
+    if (particle_contact)
+      archive.put_value(key + "particle contact penetration", particle_contact->largest_penetration());
     if (cuts)
       {
         archive.put_values(key + "kernel cuts", cuts->to_values());
@@ -142,6 +145,9 @@ namespace ember
     n_eigenvalue_estimates  = archive.get_count(key + "eigenvalue estimates");
     substeps_since_estimate = archive.get_count(key + "substeps since estimate");
     energy.initial_total = archive.get_value(key + "initial energy");
+    // (A checkpoint of a run without particle contact has no record: 0.)
+    if (particle_contact && archive.has(key + "particle contact penetration"))
+      particle_contact->set_largest_penetration(archive.get_value(key + "particle contact penetration"));
     // The ghosted displacement the next force evaluation reads.
     communicate_displacement();
     if (cuts)

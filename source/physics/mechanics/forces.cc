@@ -9,6 +9,7 @@
 #include <ember/discretization/nodal_integration.h>
 #include <ember/geometry/domain.h>
 #include <ember/physics/mechanics/mechanics.h>
+#include <ember/physics/mechanics/particle_plane_contact.h>
 #include <ember/physics/mechanics/piece_contact.h>
 
 #include <algorithm>
@@ -82,6 +83,8 @@ namespace ember
     finish_forces(t, totals);
     if (piece_contact)
       add_piece_contact_forces();
+    if (particle_contact)
+      add_particle_contact_forces();
   }
 
   template <int dim>

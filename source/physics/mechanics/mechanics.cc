@@ -18,6 +18,7 @@
 #include <ember/io/probes.h>
 #include <ember/materials/material_description.h>
 #include <ember/physics/mechanics/mechanics.h>
+#include <ember/physics/mechanics/particle_plane_contact.h>
 #include <ember/physics/registry.h>
 
 #include <algorithm>
@@ -315,6 +316,21 @@ namespace ember
                         "0, 1, 0",
                         ember::Patterns::coordinates(),
                         "Normal of the rigid wall, pointing to the side where the body is.");
+      prm.declare_entry("Particle contact",
+                        "none",
+                        Selection("none|wall|symmetry planes|wall and symmetry planes"),
+                        "Which planes also hold every particle (CRK) or node (FE), not only the points of "
+                        "the boundary faces: a frictionless penalty pushes an unknown whose site plus "
+                        "displacement coefficient lies behind the plane (the rigid wall of Wall point and "
+                        "Wall normal, whether or not Contact boundaries names faces; the planes of the "
+                        "Symmetry boundaries). It holds material whose boundary faces failed or broke off "
+                        "(doc/mechanics.md, \"Particle contact with the wall and the symmetry planes\").");
+      prm.declare_entry("Particle contact stiffness",
+                        "1",
+                        ember::Patterns::Positive(),
+                        "beta in the particle's spring k = beta c^2 m / h^2 (m its lumped mass, c the "
+                        "largest P-wave speed, h the mean cell size): beta = 1 is as stiff as a lattice "
+                        "spring between neighbours. The stable-step estimate includes it.");
     }
   } // namespace
 
@@ -579,6 +595,7 @@ namespace ember
     find_forced_faces();
     prepare_nitsche_cells();
     assemble_lumped_mass();
+    setup_particle_contact();
     if (strong_boundaries)
       find_held_unknowns();
 

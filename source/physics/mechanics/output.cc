@@ -9,6 +9,7 @@
 #include <ember/geometry/domain.h>
 #include <ember/io/probes.h>
 #include <ember/physics/mechanics/mechanics.h>
+#include <ember/physics/mechanics/particle_plane_contact.h>
 #include <ember/physics/mechanics/piece_contact.h>
 
 #include <algorithm>
@@ -302,6 +303,12 @@ namespace ember
       }
     if (!contact_ids.empty())
       results["max_contact_penetration"] = max_contact_penetration;
+    if (particle_contact)
+      {
+        results["particle_contact_penetration"] = dealii::Utilities::MPI::max(particle_contact->largest_penetration(), comm);
+        results["particles_behind_planes_by_0.1h"] = static_cast<unsigned long>(
+          dealii::Utilities::MPI::sum(particle_contact->count_behind(u), comm));
+      }
     if (profile.enabled)
       {
         // The slowest rank's time of each part (the others wait for it).

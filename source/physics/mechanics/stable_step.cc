@@ -15,6 +15,7 @@
 #include <ember/geometry/domain.h>
 #include <ember/physics/mechanics/kinematics.h>
 #include <ember/physics/mechanics/mechanics.h>
+#include <ember/physics/mechanics/particle_plane_contact.h>
 
 #include <algorithm>
 #include <cmath>
@@ -161,6 +162,8 @@ namespace ember
         force[c].resize(owned_indices.size());
         internal_force[c].extract_subvector_to(owned_indices, force[c]);
       }
+    if (particle_contact && (terms & probe_boundary))
+      particle_contact->add_probe_forces(u, force);
   }
 
   template <int dim>

@@ -37,6 +37,8 @@ namespace ember
   class KernelCuts;
   template <int dim>
   class PieceContact;
+  template <int dim>
+  class ParticlePlaneContact;
 
   /**
    * Explicit total-Lagrangian dynamics of a solid (doc/mechanics.md):
@@ -230,6 +232,8 @@ namespace ember
     } cut_limits;
     /** Contact between pieces (Mechanics/Piece contact = penalty); null otherwise. */
     std::unique_ptr<PieceContact<dim>> piece_contact;
+    /** Contact of every unknown with the wall and the symmetry planes (Mechanics/Particle contact); null if none. */
+    std::unique_ptr<ParticlePlaneContact<dim>> particle_contact;
     /** How often the kernels were cut (the time it took: the timer "mechanics: kernel cuts"). */
     unsigned int n_kernel_cuts = 0;
     /** The hourglass control of FE cells integrated at one point; null otherwise. */
@@ -755,6 +759,21 @@ namespace ember
     /** Add the contact forces between pieces to f and their potential to the stored energy. */
     void
     add_piece_contact_forces();
+    /** Read Mechanics/Particle contact and set up the planes that hold every unknown (after the lumped mass). */
+    void
+    setup_particle_contact();
+    /**
+     * The plane of each symmetry boundary, its normal pointing into the body;
+     * an input error if one is not plane.
+     */
+    std::map<dealii::types::boundary_id, RigidWall<dim>>
+    symmetry_planes() const;
+    /** The reference position of every owned unknown (the basis' interpolant of x), per coordinate, owned order. */
+    std::array<std::vector<double>, dim>
+    owned_unknown_positions() const;
+    /** Add the particles' contact forces with the planes to f and their potential to the stored energy. */
+    void
+    add_particle_contact_forces();
     /**
      * The pieces the body has broken into: particles joined when a point's
      * support reaches both (failed particles left out), with each piece's
