@@ -2,11 +2,12 @@
 """Where the particles of a CRK run are against the wall and the symmetry planes of
 prm/taylor_bar_copper_3d_quarter.prm (wall z = 0, normal +z; symmetry planes x = 0, y = 0).
 
-The wall and the symmetry planes act through the boundary faces' points only, so material that
-was never on those faces, or particles that broke off, are not held by them. This reads one
-particles VTU file that ember writes (Output/Formats = vtu; one rank: a run on several writes a
-piece a rank, and this reads one) and counts the particles behind the wall and across the
-planes, twice: at u(X_I), which the output takes from the uncut basis (near a crack it blends
+Without Mechanics/Particle contact the wall and the symmetry planes act through the boundary
+faces' points only, so material that was never on those faces, or particles that broke off, are
+not held by them (doc/mechanics.md, "Particle contact with the wall and the symmetry planes").
+This reads one particles VTU file that ember writes (Output/Formats = vtu; one rank: a run on
+several writes a piece a rank, and this reads one) and counts the particles behind the wall and
+across the planes, twice: at u(X_I), which the output takes from the uncut basis (near a crack it blends
 motion from across it), and at the particles' own coefficients (a free particle's motion).
 
 Usage: particles_behind_wall.py <run>/particles_NNNN.0.vtu

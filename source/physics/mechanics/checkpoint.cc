@@ -84,7 +84,7 @@ namespace ember
     archive.put_count(key + "substeps since estimate", substeps_since_estimate);
     archive.put_value(key + "initial energy", energy.initial_total);
     if (particle_contact)
-      archive.put_value(key + "particle contact penetration", particle_contact->largest_penetration());
+      archive.put_value(key + "particle contact penetration", particle_contact->deepest_penetration());
     if (cuts)
       {
         archive.put_values(key + "kernel cuts", cuts->to_values());
@@ -147,7 +147,7 @@ namespace ember
     energy.initial_total = archive.get_value(key + "initial energy");
     // (A checkpoint of a run without particle contact has no record: 0.)
     if (particle_contact && archive.has(key + "particle contact penetration"))
-      particle_contact->set_largest_penetration(archive.get_value(key + "particle contact penetration"));
+      particle_contact->set_deepest_penetration(archive.get_value(key + "particle contact penetration"));
     // The ghosted displacement the next force evaluation reads.
     communicate_displacement();
     if (cuts)

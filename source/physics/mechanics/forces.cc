@@ -754,13 +754,14 @@ namespace ember
     // spring beta rho c^2 h^(d-2) has omega^2 = 2 beta c^2 / h^2, which adds
     // to the bulk's (2 c / h)^2 (Gershgorin), so the step shrinks by
     // sqrt(1 + beta / 2); a cell with one constrained face has the Nitsche
-    // penalty beta_N M / h.
+    // penalty beta_N M / h. A particle contact spring adds beta_p c^2 / h^2
+    // to a node's (2 c / h)^2 wherever the node is.
     double beta = 0;
     if (!contact_ids.empty())
       beta = penalty_factor;
     if (!strong_boundaries && !(velocity_ids.empty() && symmetry_ids.empty()))
       beta = std::max(beta, nitsche_factor);
-    return cfl_safety * spacing_bound / std::sqrt(1 + beta / 2);
+    return cfl_safety * spacing_bound / std::sqrt(1 + beta / 2 + particle_contact_stiffness / 4);
   }
 
   template <int dim>

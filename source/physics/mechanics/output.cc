@@ -305,7 +305,8 @@ namespace ember
       results["max_contact_penetration"] = max_contact_penetration;
     if (particle_contact)
       {
-        results["particle_contact_penetration"] = dealii::Utilities::MPI::max(particle_contact->largest_penetration(), comm);
+        results["particle_contact_penetration"] =
+          dealii::Utilities::MPI::max(particle_contact->deepest_penetration(), comm) / particle_contact->spacing();
         results["particles_behind_planes_by_0.1h"] = static_cast<unsigned long>(
           dealii::Utilities::MPI::sum(particle_contact->count_behind(u), comm));
       }

@@ -4,7 +4,6 @@
 
 #include <deal.II/base/mpi.h>
 
-#include <ember/base/input_error.h>
 #include <ember/base/scene.h>
 #include <ember/geometry/domain.h>
 #include <ember/physics/mechanics/mechanics.h>
@@ -55,7 +54,7 @@ namespace ember
             }
         bool flat = true;
         for (const auto &[x, n] : points)
-          flat = flat && std::abs(plane.gap(x)) < 1e-9 * h && (n - plane.normal).norm() < 1e-9;
+          flat = flat && std::abs(plane.gap(x)) < 1e-6 * h && (n - plane.normal).norm() < 1e-6;
         if (dealii::Utilities::MPI::min(static_cast<int>(flat && found), comm) == 0)
           context.scene.fail("Mechanics/Particle contact",
                              "symmetry boundary " + std::to_string(id) +
@@ -74,12 +73,13 @@ namespace ember
     const std::string choice = context.scene.get(key);
     if (choice == "none")
       return;
+    // Each plane, and the parameter that placed it (what a message names).
     std::vector<RigidWall<dim>> planes;
-    std::vector<std::string>    names;
+    std::vector<std::string>    placed_by;
     if (choice == "wall" || choice == "wall and symmetry planes")
       {
         planes.push_back(wall);
-        names.push_back("the wall (Mechanics/Wall point, Wall normal)");
+        placed_by.push_back("Mechanics/Wall normal");
       }
     if (choice == "symmetry planes" || choice == "wall and symmetry planes")
       {
@@ -88,9 +88,16 @@ namespace ember
         for (const auto &[id, plane] : symmetry_planes())
           {
             planes.push_back(plane);
-            names.push_back("the plane of symmetry boundary " + std::to_string(id));
+            placed_by.push_back("Mechanics/Symmetry boundaries");
           }
       }
+
+    const auto                      X = owned_unknown_positions();
+    std::vector<dealii::Point<dim>> sites(owned_indices.size());
+    for (unsigned int k = 0; k < sites.size(); ++k)
+      for (unsigned int d = 0; d < dim; ++d)
+        sites[k][d] = X[d][k];
+    check_sites_in_front(planes, placed_by, sites);
 
     // The spring's frequency^2 beta c^2 / h^2, with the stiffest material's
     // c and the mean cell size h.
@@ -106,23 +113,43 @@ namespace ember
           size_sum += cell_size[cell->active_cell_index()];
           ++n_cells;
         }
-    const double h    = dealii::Utilities::MPI::sum(size_sum, comm) / dealii::Utilities::MPI::sum(n_cells, comm);
-    const double beta = context.scene.get_positive_double("Mechanics/Particle contact stiffness");
-
-    const auto                      X = owned_unknown_positions();
-    std::vector<dealii::Point<dim>> sites(owned_indices.size());
-    for (unsigned int k = 0; k < sites.size(); ++k)
-      for (unsigned int d = 0; d < dim; ++d)
-        sites[k][d] = X[d][k];
-    particle_contact = std::make_unique<ParticlePlaneContact<dim>>(
-      std::move(planes), std::move(names), std::move(sites), lumped_mass, beta * c2 / (h * h), h);
-
-    // A plane on the wrong side would fling the body away at the first step.
-    for (const auto &message : dealii::Utilities::MPI::all_gather(comm, particle_contact->first_site_behind()))
-      if (!message.empty())
-        context.scene.fail(key, message + ": each plane's normal must point to the body's side");
+    const double h = dealii::Utilities::MPI::sum(size_sum, comm) / dealii::Utilities::MPI::sum(n_cells, comm);
+    particle_contact_stiffness = context.scene.get_positive_double("Mechanics/Particle contact stiffness");
+    particle_contact           = std::make_unique<ParticlePlaneContact<dim>>(
+      std::move(planes), std::move(sites), lumped_mass, particle_contact_stiffness * c2 / (h * h), h);
     context.log << "  mechanics: particle contact with " << choice << " (spring frequency "
-                << std::sqrt(beta * c2) / h << " 1/s)" << std::endl;
+                << std::sqrt(particle_contact_stiffness * c2) / h << " 1/s)" << std::endl;
+  }
+
+  template <int dim>
+  void
+  Mechanics<dim>::check_sites_in_front(const std::vector<RigidWall<dim>> &     planes,
+                                       const std::vector<std::string> &        placed_by,
+                                       const std::vector<dealii::Point<dim>> & sites) const
+  {
+    // A site behind a plane at the start: a wall normal pointing away from
+    // the body would fling it off, a symmetry plane through the body is no
+    // symmetry plane. The first offender of the first rank that has one.
+    const double h      = smallest_cell_size();
+    std::string  key, message;
+    for (const auto &site : sites)
+      for (std::size_t p = 0; p < planes.size() && key.empty(); ++p)
+        if (planes[p].gap(site) < -1e-6 * h)
+          {
+            std::ostringstream s;
+            s << "particle contact (Mechanics/Particle contact) needs the body on one side of each plane, but the "
+              << "reference site (" << site << ") lies " << -planes[p].gap(site) << " m behind "
+              << (placed_by[p] == "Mechanics/Wall normal" ?
+                    "the wall: the wall normal must point to the body's side" :
+                    "the plane of a symmetry boundary: the body lies on both sides of it");
+            key     = placed_by[p];
+            message = s.str();
+          }
+    const auto keys     = dealii::Utilities::MPI::all_gather(context.domain.communicator(), key);
+    const auto messages = dealii::Utilities::MPI::all_gather(context.domain.communicator(), message);
+    for (std::size_t r = 0; r < keys.size(); ++r)
+      if (!keys[r].empty())
+        context.scene.fail(keys[r], messages[r]);
   }
 
   template <int dim>
@@ -136,6 +163,9 @@ namespace ember
 #define EMBER_INSTANTIATE_PARTICLE_CONTACT(dim)                                                   \
   template std::map<dealii::types::boundary_id, RigidWall<dim>> Mechanics<dim>::symmetry_planes() const; \
   template void Mechanics<dim>::setup_particle_contact();                                         \
+  template void Mechanics<dim>::check_sites_in_front(const std::vector<RigidWall<dim>> &,         \
+                                                     const std::vector<std::string> &,            \
+                                                     const std::vector<dealii::Point<dim>> &) const; \
   template void Mechanics<dim>::add_particle_contact_forces();
 
   EMBER_INSTANTIATE_PARTICLE_CONTACT(2)

@@ -4,22 +4,19 @@
 #include <ember/physics/mechanics/particle_plane_contact.h>
 
 #include <algorithm>
-#include <sstream>
 
 namespace ember
 {
   template <int dim>
-  ParticlePlaneContact<dim>::ParticlePlaneContact(std::vector<RigidWall<dim>>     planes_in,
-                                                  std::vector<std::string>        names,
-                                                  std::vector<dealii::Point<dim>> sites_in,
+  ParticlePlaneContact<dim>::ParticlePlaneContact(std::vector<RigidWall<dim>>     planes,
+                                                  std::vector<dealii::Point<dim>> sites,
                                                   const std::vector<double> &     mass,
                                                   const double                    frequency_squared,
-                                                  const double                    h)
-    : planes(std::move(planes_in))
-    , plane_names(std::move(names))
-    , sites(std::move(sites_in))
+                                                  const double                    spacing)
+    : planes(std::move(planes))
+    , sites(std::move(sites))
     , stiffness(mass.size())
-    , spacing(h)
+    , h(spacing)
   {
     for (std::size_t k = 0; k < mass.size(); ++k)
       stiffness[k] = frequency_squared * mass[k];
@@ -63,26 +60,16 @@ namespace ember
   ParticlePlaneContact<dim>::add_probe_forces(const std::array<std::vector<double>, dim> &u,
                                               std::array<std::vector<double>, dim> &      force) const
   {
+    // Linear in u, so the probe's difference sees k n n^T at every unknown:
+    // a bound on what the springs can add, the offset of those not in
+    // contact cancelling in the difference.
     for (std::size_t k = 0; k < sites.size(); ++k)
       {
         const dealii::Point<dim> x = position(u, k);
         for (const auto &plane : planes)
-          {
-            // The spring measured from one spacing off the plane: continuous
-            // there, so a probe that crosses that line sees at most k.
-            const double reach = plane.gap(x) - spacing;
-            if (reach < 0)
-              for (unsigned int c = 0; c < dim; ++c)
-                force[c][k] -= stiffness[k] * reach * plane.normal[c];
-          }
+          for (unsigned int c = 0; c < dim; ++c)
+            force[c][k] -= stiffness[k] * plane.gap(x) * plane.normal[c];
       }
-  }
-
-  template <int dim>
-  void
-  ParticlePlaneContact<dim>::set_largest_penetration(const double depth_over_spacing)
-  {
-    deepest = depth_over_spacing * spacing;
   }
 
   template <int dim>
@@ -93,26 +80,10 @@ namespace ember
     for (std::size_t k = 0; k < sites.size(); ++k)
       {
         const dealii::Point<dim> x = position(u, k);
-        if (std::any_of(planes.begin(), planes.end(), [&](const RigidWall<dim> &p) { return p.gap(x) < -0.1 * spacing; }))
+        if (std::any_of(planes.begin(), planes.end(), [&](const RigidWall<dim> &p) { return p.gap(x) < -0.1 * h; }))
           ++behind;
       }
     return behind;
-  }
-
-  template <int dim>
-  std::string
-  ParticlePlaneContact<dim>::first_site_behind() const
-  {
-    for (const auto &site : sites)
-      for (std::size_t p = 0; p < planes.size(); ++p)
-        if (planes[p].gap(site) < -1e-9 * spacing)
-          {
-            std::ostringstream s;
-            s << "the reference site (" << site << ") lies " << -planes[p].gap(site) << " m behind "
-              << plane_names[p];
-            return s.str();
-          }
-    return "";
   }
 
   template class ParticlePlaneContact<2>;

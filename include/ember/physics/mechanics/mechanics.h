@@ -234,6 +234,8 @@ namespace ember
     std::unique_ptr<PieceContact<dim>> piece_contact;
     /** Contact of every unknown with the wall and the symmetry planes (Mechanics/Particle contact); null if none. */
     std::unique_ptr<ParticlePlaneContact<dim>> particle_contact;
+    /** beta of its springs (Mechanics/Particle contact stiffness); 0 without particle contact. */
+    double particle_contact_stiffness = 0;
     /** How often the kernels were cut (the time it took: the timer "mechanics: kernel cuts"). */
     unsigned int n_kernel_cuts = 0;
     /** The hourglass control of FE cells integrated at one point; null otherwise. */
@@ -771,6 +773,11 @@ namespace ember
     /** The reference position of every owned unknown (the basis' interpolant of x), per coordinate, owned order. */
     std::array<std::vector<double>, dim>
     owned_unknown_positions() const;
+    /** An input error, naming the parameter that placed the plane, if a reference site lies behind one of @p planes. */
+    void
+    check_sites_in_front(const std::vector<RigidWall<dim>> &     planes,
+                         const std::vector<std::string> &        placed_by,
+                         const std::vector<dealii::Point<dim>> & sites) const;
     /** Add the particles' contact forces with the planes to f and their potential to the stored energy. */
     void
     add_particle_contact_forces();

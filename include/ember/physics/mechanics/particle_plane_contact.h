@@ -3,7 +3,6 @@
 #include <ember/physics/mechanics/rigid_wall.h>
 
 #include <array>
-#include <string>
 #include <vector>
 
 namespace ember
@@ -30,12 +29,11 @@ namespace ember
   {
   public:
     /**
-     * @p planes (normals pointing to the body's side) and what each is
-     * called in messages; @p sites and @p mass of the owned unknowns, in
-     * their owned order; @p frequency_squared beta c^2 / h^2; @p spacing h.
+     * @p planes (normals pointing to the body's side); @p sites and @p mass
+     * of the owned unknowns, in their owned order; @p frequency_squared
+     * beta c^2 / h^2; @p spacing h.
      */
     ParticlePlaneContact(std::vector<RigidWall<dim>>     planes,
-                         std::vector<std::string>        plane_names,
                          std::vector<dealii::Point<dim>> sites,
                          const std::vector<double> &     mass,
                          double                          frequency_squared,
@@ -51,33 +49,38 @@ namespace ember
     add_forces(const std::array<std::vector<double>, dim> &u, std::array<std::vector<double>, dim> &force);
 
     /**
-     * The stable-step probe's force: every unknown within one spacing h of
-     * a plane is on its spring, -k (g - h) n, so that the estimate sees the
-     * stiffness of a contact that may close before the next estimate (the
-     * force's offset cancels in the probe's difference; measured from g = h
-     * it is continuous where an unknown enters the band). Records nothing.
+     * The stable-step probe's force: every unknown on its spring for every
+     * plane, -k g n whatever the sign of g, as the probe engages every
+     * contact face, so that the estimate covers any contact that closes
+     * before the next estimate. Records nothing.
      */
     void
     add_probe_forces(const std::array<std::vector<double>, dim> &u, std::array<std::vector<double>, dim> &force) const;
 
-    /** The deepest penetration of this rank's unknowns behind a plane so far, over the spacing h. */
+    /** The deepest penetration of this rank's unknowns behind a plane so far (m). */
     double
-    largest_penetration() const
+    deepest_penetration() const
     {
-      return deepest / spacing;
+      return deepest;
     }
 
-    /** Set the deepest penetration so far (on resuming from a checkpoint). */
+    /** Set the deepest penetration so far (m; on resuming from a checkpoint). */
     void
-    set_largest_penetration(double depth_over_spacing);
+    set_deepest_penetration(const double depth)
+    {
+      deepest = depth;
+    }
+
+    /** The spacing h of the springs' frequency (m). */
+    double
+    spacing() const
+    {
+      return h;
+    }
 
     /** How many owned unknowns are behind some plane by more than a tenth of the spacing at @p u. */
     unsigned int
     count_behind(const std::array<std::vector<double>, dim> &u) const;
-
-    /** The first site behind a plane by more than 1e-9 h, described with that plane's name; empty if none. */
-    std::string
-    first_site_behind() const;
 
   private:
     /** The current position of owned unknown @p k. */
@@ -85,11 +88,10 @@ namespace ember
     position(const std::array<std::vector<double>, dim> &u, std::size_t k) const;
 
     std::vector<RigidWall<dim>>     planes;
-    std::vector<std::string>        plane_names;
     std::vector<dealii::Point<dim>> sites;
     /** k of each owned unknown. */
     std::vector<double> stiffness;
-    double              spacing;
+    double              h;
     /** The rank's deepest penetration so far (m). */
     double deepest = 0;
   };
