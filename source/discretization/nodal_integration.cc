@@ -496,6 +496,33 @@ namespace ember
 
   template <int dim>
   void
+  NodalIntegration<dim>::keep_cut_point_measures(const NodalIntegration &before)
+  {
+    // A cut particle's point carries no stress, but the energy it dissipated
+    // and the heat it hands over are its density times its weight. Built
+    // again, the point would take its site's weight (V_I, times 2 pi r on a
+    // body of revolution; 0 on the axis) or that of a nodal domain
+    // integrated again around the cuts, instead of the one it had, and the
+    // energy account moved at every cut: by -46 J at one cut event of the 2d
+    // copper bar at 1000 m/s.
+    AssertThrow(cuts != nullptr && before.cells.size() == cells.size(), dealii::ExcInternalError());
+    for (unsigned int c = 0; c < cells.size(); ++c)
+      {
+        const NodalCell &from = before.cells[c];
+        NodalCell &      to   = cells[c];
+        for (unsigned int q = 0; q < to.particle.size(); ++q)
+          if (cuts->contains(to.particle[q]) && q < from.particle.size() && from.particle[q] == to.particle[q])
+            {
+              to.data.points[q]   = from.data.points[q];
+              to.data.JxW[q]      = from.data.JxW[q];
+              to.data.mesh_JxW[q] = from.data.mesh_JxW[q];
+              to.moments[q]       = from.moments[q];
+            }
+      }
+  }
+
+  template <int dim>
+  void
   NodalIntegration<dim>::drop_second_derivatives(const cell_iterator &cell, const unsigned int q)
   {
     NodalCell &nodal = cells[cell->active_cell_index()];

@@ -78,6 +78,9 @@ namespace ember
     if (scene.get_double("Time/End time") < scene.get_double("Time/Start time"))
       scene.fail("Time/End time", "must not be before Time/Start time");
     scene.get_positive_double("Time/Time step");
+    // Said before the run, not after the whole of it.
+    if (!scene.get_list("Verification/Expected rates").empty() && scene.get_integer("Verification/Refinement cycles") < 2)
+      scene.fail("Verification/Expected rates", "checking rates needs Verification/Refinement cycles >= 2");
     check_fields(scene, enabled);
     check_nodal_integration(scene, enabled);
     CouplingRegistry::instance().check_scene(scene, enabled);

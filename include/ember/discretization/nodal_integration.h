@@ -134,6 +134,13 @@ namespace ember
      */
     double
     particle_value(const cell_iterator &cell, unsigned int i, unsigned int q) const;
+    /**
+     * The points of the cut particles take their position and weight from
+     * @p before, the integration this one replaces (a rebuild around cuts),
+     * so that what they dissipated keeps its measure.
+     */
+    void
+    keep_cut_point_measures(const NodalIntegration &before);
     /** The particle whose point is point @p q of @p cell. */
     unsigned int
     particle(const cell_iterator &cell, unsigned int q) const;

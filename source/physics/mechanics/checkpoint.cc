@@ -6,6 +6,7 @@
 #include <ember/io/state_archive.h>
 #include <ember/physics/mechanics/mechanics.h>
 #include <ember/physics/mechanics/particle_plane_contact.h>
+#include <ember/physics/mechanics/piece_contact.h>
 
 #include <algorithm>
 #include <array>
@@ -85,6 +86,8 @@ namespace ember
     archive.put_value(key + "initial energy", energy.initial_total);
     if (particle_contact)
       archive.put_value(key + "particle contact penetration", particle_contact->deepest_penetration());
+    if (piece_contact)
+      archive.put_values(key + "piece contact separated pairs", piece_contact->separated_pairs());
     if (cuts)
       {
         archive.put_values(key + "kernel cuts", cuts->to_values());
@@ -152,6 +155,11 @@ namespace ember
     communicate_displacement();
     if (cuts)
       load_kernel_cuts(archive, key);
+    // After the rebuild around the cuts, whose pieces set_pieces saw as newly
+    // separated at the resumed positions. (A checkpoint from before the
+    // records has none.)
+    if (piece_contact && archive.has(key + "piece contact separated pairs"))
+      piece_contact->set_separated_pairs(archive.get_any_values(key + "piece contact separated pairs"));
   }
 
   template void Mechanics<2>::save_state(StateArchive &) const;

@@ -122,6 +122,15 @@ namespace ember
                         "With cut kernels and natural stabilization: a point whose sum of |second "
                         "derivatives| a rebuild makes more than this many times its uncut one drops the "
                         "stabilization (the cut basis's differences are no second derivatives there).");
+      prm.declare_entry("Cut refit",
+                        "keep momentum and kinetic energy",
+                        Selection("collocation|keep momentum and kinetic energy"),
+                        "With cut kernels: how the coefficients whose shapes a cut changed are re-solved. "
+                        "collocation: each such particle keeps its displacement and velocity; keep momentum "
+                        "and kinetic energy: then the refitted velocity coefficients are shifted and their "
+                        "spread scaled (by at most 2) so that their lumped momentum and kinetic energy are "
+                        "those before the cut (collocation alone moves the energy account at every cut "
+                        "event; doc/mechanics.md, \"Failure and separation\").");
       prm.declare_entry("Cut face Lebesgue limit",
                         "3",
                         Double(1),

@@ -20,6 +20,7 @@
 #include <ember/physics/mechanics/kinematics.h>
 #include <ember/physics/mechanics/mechanics.h>
 #include <ember/physics/mechanics/piece_contact.h>
+#include <ember/physics/mechanics/refit_balance.h>
 #include <ember/rk/particle_cloud.h>
 
 #include <algorithm>
@@ -42,6 +43,7 @@ namespace ember
     cut_limits.correction_stretch = context.scene.get_double("Mechanics/Cut correction limit");
     cut_limits.hessian_growth     = context.scene.get_double("Mechanics/Cut second derivative limit");
     cut_limits.face_lebesgue      = context.scene.get_double("Mechanics/Cut face Lebesgue limit");
+    cut_refit_keeps_energy        = context.scene.get("Mechanics/Cut refit") != "collocation";
     if (!nodal || context.scene.get("Discretization/CRK/Integration") != "scni")
       context.scene.fail(key, "cut kernels need Discretization/Method = crk with Discretization/CRK/Integration = scni");
     // A cut marks a window by its distance, which a tensor-product window does not read.
@@ -462,6 +464,7 @@ namespace ember
           break_off_uncovered(uncovered, added);
       }
     attempt.reset();
+    rebuilt->keep_cut_point_measures(*nodal);
     auto before = std::move(nodal);
     nodal       = std::move(rebuilt);
     if (const unsigned int dropped = limit_cut_second_derivatives())
@@ -470,7 +473,7 @@ namespace ember
                   << " times their uncut size drop the stabilization" << std::endl;
     index_cell_unknowns();
     if (piece_contact)
-      piece_contact->set_pieces(piece_labels().first);
+      piece_contact->set_pieces(piece_labels().first, all_displacement_coefficients());
     return before;
   }
 
@@ -555,17 +558,51 @@ namespace ember
     const auto [column, solution] = solve_collocation<dim>(context.domain.communicator(), rows, value_of);
     if (column.empty())
       return;
-    for (unsigned int b = 0; b < 2 * dim; ++b)
-      {
-        auto &target = b < dim ? u[b] : v[b - dim];
-        for (unsigned int k = 0; k < owned_indices.size(); ++k)
-          {
-            const auto j = column.find(owned_indices[k]);
-            if (j != column.end())
-              target[k] = solution[b][j->second];
-          }
-      }
+    const std::array<std::vector<double>, dim> v_before = v;
+    std::vector<unsigned int>                  refitted;
+    for (unsigned int k = 0; k < owned_indices.size(); ++k)
+      if (const auto j = column.find(owned_indices[k]); j != column.end())
+        {
+          refitted.push_back(k);
+          for (unsigned int b = 0; b < 2 * dim; ++b)
+            (b < dim ? u[b] : v[b - dim])[k] = solution[b][j->second];
+        }
+    if (cut_refit_keeps_energy)
+      restore_refitted_kinetic_energy(refitted, v_before);
     communicate_displacement();
+  }
+
+  template <int dim>
+  void
+  Mechanics<dim>::restore_refitted_kinetic_energy(const std::vector<unsigned int> &         refitted,
+                                                  const std::array<std::vector<double>, dim> &v_before)
+  {
+    // Scaling the spread by more would amplify the collocation's noise.
+    constexpr double max_refit_scale = 2;
+    // A held component keeps the velocity its condition imposes: changing
+    // it would book the change as the reaction's work at the next sub-step.
+    std::array<std::vector<bool>, dim> is_held;
+    for (auto &flags : is_held)
+      flags.assign(owned_indices.size(), false);
+    for (const auto &h : held)
+      is_held[h.component][h.k] = true;
+    for (unsigned int c = 0; c < dim; ++c)
+      {
+        std::vector<unsigned int> entries;
+        std::vector<double>       before;
+        for (const unsigned int k : refitted)
+          if (!is_held[c][k])
+            {
+              entries.push_back(k);
+              before.push_back(v_before[c][k]);
+            }
+        const RefitBalance balance = restore_momentum_and_kinetic_energy(
+          context.domain.communicator(), lumped_mass, entries, before, v[c], max_refit_scale);
+        if (balance.unrestored != 0)
+          context.log << "  mechanics: t = " << time_now << " s: the refit's velocity spread (component " << c
+                      << ") needed a scale past " << max_refit_scale << "; " << balance.unrestored
+                      << " J of kinetic energy left unrestored" << std::endl;
+      }
   }
 
   template <int dim>
@@ -794,8 +831,9 @@ namespace ember
                                                         std::move(spacing),
                                                         *std::max_element(reference_modulus.begin(), reference_modulus.end()),
                                                         context.scene.get_positive_double("Mechanics/Piece contact stiffness"),
-                                                        context.scene.get_positive_double("Mechanics/Piece contact distance"));
-    piece_contact->set_pieces(piece_labels().first);
+                                                        context.scene.get_positive_double("Mechanics/Piece contact distance"),
+                                                        context.domain.axisymmetric());
+    piece_contact->set_pieces(piece_labels().first, all_displacement_coefficients());
   }
 
   template <int dim>
@@ -803,7 +841,15 @@ namespace ember
   Mechanics<dim>::add_piece_contact_forces()
   {
     dealii::TimerOutput::Scope scope(context.timer, "mechanics: piece contact");
-    // Every particle's displacement coefficient, on every rank.
+    std::vector<unsigned int>  owned(owned_indices.begin(), owned_indices.end());
+    const double               energy = piece_contact->add_forces(all_displacement_coefficients(), owned, f);
+    this->energy.stored += dealii::Utilities::MPI::sum(energy, context.domain.communicator());
+  }
+
+  template <int dim>
+  std::vector<dealii::Tensor<1, dim>>
+  Mechanics<dim>::all_displacement_coefficients() const
+  {
     std::vector<double> mine;
     for (unsigned int k = 0; k < owned_indices.size(); ++k)
       {
@@ -816,9 +862,7 @@ namespace ember
       for (std::size_t k = 0; k < theirs.size(); k += dim + 1)
         for (unsigned int c = 0; c < dim; ++c)
           displacement[static_cast<unsigned int>(theirs[k])][c] = theirs[k + 1 + c];
-    std::vector<unsigned int> owned(owned_indices.begin(), owned_indices.end());
-    const double energy = piece_contact->add_forces(displacement, owned, f);
-    this->energy.stored += dealii::Utilities::MPI::sum(energy, context.domain.communicator());
+    return displacement;
   }
 
 #define EMBER_INSTANTIATE_SEPARATION(dim)                                   \
@@ -827,6 +871,8 @@ namespace ember
   template void Mechanics<dim>::cut_failed_particles();                     \
   template void Mechanics<dim>::rebase_stabilization();                     \
   template void Mechanics<dim>::refit_coefficients(const NodalIntegration<dim> &); \
+  template void Mechanics<dim>::restore_refitted_kinetic_energy(const std::vector<unsigned int> &, \
+                                                                const std::array<std::vector<double>, dim> &); \
   template std::unique_ptr<NodalIntegration<dim>> Mechanics<dim>::rebuild_around_cuts(unsigned int *); \
   template void Mechanics<dim>::break_off_uncovered(const std::vector<unsigned int> &, unsigned int *); \
   template unsigned int Mechanics<dim>::limit_cut_second_derivatives();      \
@@ -844,6 +890,7 @@ namespace ember
   template void Mechanics<dim>::write_fragments(JsonValue &) const;        \
   template void Mechanics<dim>::setup_piece_contact();                      \
   template void Mechanics<dim>::add_piece_contact_forces();                 \
+  template std::vector<dealii::Tensor<1, dim>> Mechanics<dim>::all_displacement_coefficients() const; \
   template std::pair<std::vector<unsigned int>, std::vector<bool>> Mechanics<dim>::piece_labels() const;
 
   EMBER_INSTANTIATE_SEPARATION(2)

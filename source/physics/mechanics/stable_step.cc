@@ -15,7 +15,9 @@
 #include <ember/geometry/domain.h>
 #include <ember/physics/mechanics/kinematics.h>
 #include <ember/physics/mechanics/mechanics.h>
+#include <ember/physics/mechanics/piece_contact.h>
 #include <ember/physics/mechanics/particle_plane_contact.h>
+#include <ember/physics/mechanics/piece_contact.h>
 
 #include <algorithm>
 #include <cmath>
@@ -164,6 +166,10 @@ namespace ember
       }
     if (particle_contact && (terms & probe_boundary))
       particle_contact->add_probe_forces(u, force);
+    if (piece_contact && (terms & probe_boundary))
+      piece_contact->add_probe_forces(all_displacement_coefficients(),
+                                      std::vector<unsigned int>(owned_indices.begin(), owned_indices.end()),
+                                      force);
   }
 
   template <int dim>

@@ -230,6 +230,8 @@ namespace ember
       /** The largest Lebesgue constant (sum |Psi_I|) of a cut boundary face point that still reaches its unknowns. */
       double face_lebesgue = 3;
     } cut_limits;
+    /** Whether the refit after a cut restores the refitted coefficients' lumped momentum and kinetic energy (Mechanics/Cut refit). */
+    bool cut_refit_keeps_energy = true;
     /** Contact between pieces (Mechanics/Piece contact = penalty); null otherwise. */
     std::unique_ptr<PieceContact<dim>> piece_contact;
     /** Contact of every unknown with the wall and the symmetry planes (Mechanics/Particle contact); null if none. */
@@ -736,6 +738,14 @@ namespace ember
     /** Re-solve the coefficients whose particles' shape values the cut changed: they keep u and v (@p before: the old integration). */
     void
     refit_coefficients(const NodalIntegration<dim> &before);
+    /**
+     * Per velocity component, shift and scale the @p refitted coefficients'
+     * velocities (owned indices) so that their lumped momentum and kinetic
+     * energy are those of @p v_before (restore_momentum_and_kinetic_energy);
+     * held components keep theirs.
+     */
+    void
+    restore_refitted_kinetic_energy(const std::vector<unsigned int> &refitted, const std::array<std::vector<double>, dim> &v_before);
     /** Each point's F (kinematic, before the correction K) at the current displacement, point after point. */
     std::vector<dealii::Tensor<2, 3>>
     kinematic_gradients();
@@ -761,6 +771,9 @@ namespace ember
     /** Add the contact forces between pieces to f and their potential to the stored energy. */
     void
     add_piece_contact_forces();
+    /** Every particle's displacement coefficient, by global id, on every rank (collective). */
+    std::vector<dealii::Tensor<1, dim>>
+    all_displacement_coefficients() const;
     /** Read Mechanics/Particle contact and set up the planes that hold every unknown (after the lumped mass). */
     void
     setup_particle_contact();
