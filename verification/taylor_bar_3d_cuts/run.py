@@ -12,7 +12,7 @@ The test, and so this study, holds every particle against the wall and the symme
 (doc/mechanics.md, "Failure and separation"; particles_behind_wall.py counts it).
 
 Usage: verification/taylor_bar_3d_cuts/run.py [--build build] [--end 10e-6] [--tabulate-only]
-A run to 15 us took 47 minutes on one rank here (2026-12-22). Writes results.md and results.json
+A run to 15 us took 36 minutes on one rank here (2026-12-24, its first half beside a build). Writes results.md and results.json
 beside this script; the run stays in <build>/verification/taylor_bar_3d_cuts.
 """
 import argparse

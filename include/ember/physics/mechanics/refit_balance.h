@@ -19,8 +19,9 @@ namespace ember
    * A refit after a cut (Mechanics::refit_coefficients) keeps the velocity
    * at the particles whose shapes changed, u_new(X_J) = u_old(X_J), but the
    * explicit scheme's energy is the lumped kinetic energy of the
-   * coefficients, sum m_k v_k^2 / 2: collocation alone moved it by up to
-   * 0.6% of the initial energy a cut event (the 2d copper bar at 1000 m/s).
+   * coefficients, sum m_k v_k^2 / 2: collocation alone moved it by 10 to
+   * 15 J, 0.3% of the initial energy, at a cut event of the 2d copper bar at
+   * 1000 m/s (doc/mechanics.md, "Failure and separation").
    * This restores both the lumped momentum sum m_k v_k and that energy over
    * the refitted @p entries (indices into @p mass and @p v, this rank's
    * share; @p before their velocities before the refit, in the same order),
